@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 from generator import __version__, generate, identify, replay, robustness, runcmd
+from generator.files import OutputPathError, check_output_dir, check_output_file
 from generator.job import JobError, load_job
 from generator.logs import LogError
 
@@ -121,6 +122,11 @@ def cmd_simulate(args) -> int:
     ctrl = config.controller(job, preview_samples=args.preview)
     plant = config.plant(job, seed=args.seed)
     n = config.samples(job, args.seconds)
+    if n < 1:  # fewer than one sample: nothing to simulate or measure
+        T_s = job["model"]["T_s"]
+        if args.seconds is not None:
+            raise UsageError(f"--seconds: {args.seconds:g} s is less than one sample (T_s = {T_s:g} s)")
+        raise JobError(job.path, "plant.seconds", f"{job['plant']['seconds']:g} s is less than one sample (T_s = {T_s:g} s)")
     trace = closed_loop(ctrl, plant, n)
     metrics = trace_metrics(trace, ctrl.params)
     if job["reference"]["kind"] == "steps":
@@ -199,19 +205,41 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         _check_common_options(args)
+        _check_outputs(args)
         return args.func(args)
     except JobError as exc:
         print(f"fswgen: {exc}", file=sys.stderr)
         return 2
-    except (UsageError, runcmd.RunInputError, LogError) as exc:
+    except (UsageError, runcmd.RunInputError, LogError, OutputPathError) as exc:
         print(f"fswgen: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:
         return 0
     except OSError as exc:  # an output path that cannot be written (a folder, a file where a folder goes)
         where = exc.filename2 if getattr(exc, "filename2", None) else exc.filename
+        where = "output" if where is None else where
         print(f"fswgen: {where}: cannot write: {exc.strerror or exc}", file=sys.stderr)
         return 2
+
+
+#: every option that names something a command writes: a file (replaced atomically) or a folder
+OUTPUTS = {
+    "design": {"plot": "file"},
+    "simulate": {"trace": "file", "plot": "file"},
+    "run": {"trace": "file", "plot": "file"},
+    "replay": {"plot": "file"},
+    "robustness": {"plot": "file"},
+    "identify": {"out": "file", "plot": "folder"},
+    "generate": {"out": "folder"},
+}
+
+
+def _check_outputs(args) -> None:
+    """Refuse, before any work, an output that is a device, FIFO, socket, directory or link (files.py)."""
+    for option, kind in OUTPUTS.get(args.command, {}).items():
+        value = getattr(args, option, None)
+        if value:
+            (check_output_file if kind == "file" else check_output_dir)(value)
 
 
 def _check_common_options(args) -> None:

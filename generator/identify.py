@@ -50,6 +50,9 @@ from reference.static_fit import fit_static_model_report
 COLUMNS = ("k", "t_s", "F_raw_kN", "d_cmd_mm")
 META_KEYS = ("v_mm_s", "spindle_rpm")
 MIN_SAMPLES = 100  # 10 s at T = 0.1 s
+#: cells beyond these are no measurement (10^9 N, a metre deep) and would overflow the fit's float64 sums
+MAX_ABS_FORCE_KN = 1e6
+MAX_DEPTH_MM = 1000.0
 
 DEFAULTS = {"P0": 1e8, "reset_fraction": 0.0, "deviation": False, "nd": paper.DELAY_SAMPLES,
             "skip_s": 3.0, "min_steady_s": 2.0, "q_ratio": paper.KALMAN_Q_RATIO}
@@ -80,6 +83,8 @@ class StepLog:
     d_cmd_mm: np.ndarray
     segments: list[Segment]  # steady segments only
     meta: dict = field(default_factory=dict)
+    warnings: list[str] = field(default_factory=list)
+    digest: str = ""  # of the log's text: the same log given twice is refused
 
     @property
     def spindle_krpm(self) -> float:
@@ -118,9 +123,14 @@ def read_step_log(path: str | Path, skip_s: float = DEFAULTS["skip_s"],
             raise LogError(log.path, log.line_numbers[i], f"k jumps from {k[i - 1]:g} to {k[i]:g} (a sample is missing)")
     y = np.array(log.column("F_raw_kN"))
     d = np.array(log.column("d_cmd_mm"))
-    for i, di in enumerate(d):
+    for i, (yi, di) in enumerate(zip(y, d)):
         if not di > 0:
             raise LogError(log.path, log.line_numbers[i], f"d_cmd_mm must be > 0, got {di:g}")
+        if di > MAX_DEPTH_MM:
+            raise LogError(log.path, log.line_numbers[i], f"d_cmd_mm must be at most {MAX_DEPTH_MM:g} mm, got {di:g}")
+        if abs(yi) > MAX_ABS_FORCE_KN:
+            raise LogError(log.path, log.line_numbers[i], f"F_raw_kN must be within +-{MAX_ABS_FORCE_KN:g} kN,"
+                           f" got {yi:g}")
     skip = int(round(skip_s / T_s))
     need = max(2, int(round(min_steady_s / T_s)))
     segments = []
@@ -134,7 +144,7 @@ def read_step_log(path: str | Path, skip_s: float = DEFAULTS["skip_s"],
     if len(levels) < 2:
         raise LogError(log.path, None, f"too short: needs steady segments at 2 depths or more (at least "
                        f"{skip_s:g} + {min_steady_s:g} s each), found {len(levels)}")
-    return StepLog(str(path), v, w, T_s, t, y, d, segments, dict(log.meta))
+    return StepLog(str(path), v, w, T_s, t, y, d, segments, dict(log.meta), list(log.warnings), log.digest)
 
 
 def _natural(path) -> list:
@@ -231,11 +241,19 @@ def identify(paths, *, P0: float = DEFAULTS["P0"], reset_fraction: float = DEFAU
              q_ratio: float = DEFAULTS["q_ratio"], exponents: str = "fit") -> dict:
     """The identification report (JSON-ready); ``report['_series']`` holds per-run arrays for plots."""
     logs = [read_step_log(p, skip_s, min_steady_s) for p in sorted(paths, key=_natural)]
+    seen: dict[str, str] = {}
+    for lg in logs:  # one run counted twice would weigh twice in the static fit and the model average
+        if lg.digest in seen:
+            raise LogError(lg.path, None, f"the same log as {seen[lg.digest]} (identical contents): give each run once")
+        seen[lg.digest] = lg.path
     T_s = logs[0].T_s
     for lg in logs[1:]:
         if abs(lg.T_s - T_s) > 1e-9:
             raise LogError(lg.path, None, f"T_s={lg.T_s:g} differs from {logs[0].path} (T_s={T_s:g})")
-    static, static_info = fit_static(logs, exponents)
+    try:
+        static, static_info = fit_static(logs, exponents)
+    except np.linalg.LinAlgError as exc:  # bounded cells make this unlikely; a traceback would be worse
+        raise LogError(", ".join(lg.path for lg in logs), None, f"the static fit (eq. 7) failed: {exc}") from None
     runs, series, results = [], [], []
     for lg in logs:
         R = pooled_variance(lg.F_raw_kN, lg.segments)
@@ -261,6 +279,9 @@ def identify(paths, *, P0: float = DEFAULTS["P0"], reset_fraction: float = DEFAU
         runs.append(d)
         series.append({"log": lg, "f": f, "x": x, "fit": fit, "start": start})
     avg = DynamicModel(*average_models(results), nd=nd, T_s=T_s)
+    if not all(math.isfinite(c) for c in (avg.a1, avg.a2, avg.b1, avg.b2, static.C, static.gamma)):
+        raise LogError(", ".join(lg.path for lg in logs), None, "the identified model is not finite: the logs'"
+                       " forces or depths are out of scale")
     model = _model_dict(avg)
     eq16 = DynamicModel(**paper.EQ16)
     for s in series:
@@ -278,6 +299,7 @@ def identify(paths, *, P0: float = DEFAULTS["P0"], reset_fraction: float = DEFAU
                  "dominant_pole_error": float(abs(avg.poles()[0]) - abs(eq16.poles()[0])),
                  # the DC gain depends on the exponents that form x; the steady force does not
                  "force_mid_kN": _mid_force(avg, static), "force_mid_eq16_kN": _mid_force(eq16, _EQ6)},
+        "warnings": [w for lg in logs for w in lg.warnings],
         "_series": series,
     }
 
@@ -350,6 +372,8 @@ def cmd_identify(args) -> int:
     _check_args(args)
     rep = identify(args.logs, P0=args.P0, reset_fraction=args.reset_fraction, deviation=args.deviation,
                    nd=args.nd, skip_s=args.skip, exponents=args.exponents)
+    for w in rep["warnings"]:
+        print(f"fswgen: {w}", file=sys.stderr)
     if args.out:
         write_atomic(Path(args.out), model_toml(rep))
     if args.plot:

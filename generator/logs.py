@@ -2,13 +2,33 @@
 
 Both the weld and the step-test modules write this format; identify, replay
 and verify read it. Errors name the file and line (exit code 2).
+
+A cell is a decimal number as RAPID's Write prints it: ASCII digits, an optional
+sign, point and exponent (``[+-]?(D+[.D*]|.D+)([eE][+-]?D+)?``), finite and within
+the float32 range the controller computes in. Python's float() also takes
+``3_7``, Arabic-Indic and other Unicode digits, ``nan`` and ``infinity``: all
+refused here. A log read from a file is truncated when its last line has no
+newline: RAPID's Write ends every line with one, so a missing newline means the
+write was cut off, and a cut-off number (``4.4`` of ``4.454``) cannot be told
+from a whole one; such a log is refused.
 """
 
 from __future__ import annotations
 
+import hashlib
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from generator.files import InputFileError, read_input_text
+
+#: a number as the robot writes it (ASCII only: re.ASCII keeps \d from matching other scripts' digits)
+NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?", re.ASCII)
+FLOAT32_MAX = 3.4028234663852886e38
+#: a force column whose median magnitude is this or more is in N, not kN (the cell pushes a few kN)
+FORCE_IN_N_KN = 100.0
+FORCE_COLUMN = "F_raw_kN"
 
 
 class LogError(ValueError):
@@ -26,6 +46,8 @@ class RobotLog:
     columns: list[str]
     text_rows: list[list[str]]  # cells as written
     line_numbers: list[int] = field(default_factory=list)  # file line of each row
+    warnings: list[str] = field(default_factory=list)  # one line each, "path: ..."
+    digest: str = ""  # sha256 of the text, to find a log given twice
 
     def column(self, name: str) -> list[float]:
         i = self.columns.index(name)
@@ -35,18 +57,38 @@ class RobotLog:
         return len(self.text_rows)
 
 
+def parse_number(cell: str) -> float:
+    """The value of a log cell; ValueError with the reason ("not a number", "not finite", "beyond float32")."""
+    if NUMBER.fullmatch(cell) is None:
+        try:
+            x = float(cell)
+        except ValueError:
+            raise ValueError("not a number") from None
+        raise ValueError("not finite" if not math.isfinite(x) else "not a number")
+    x = float(cell)
+    if not math.isfinite(x) or abs(x) > FLOAT32_MAX:
+        raise ValueError("beyond the float32 range")
+    return x
+
+
 def parse_log(text: str, path: str = "<log>", required: tuple[str, ...] = (), min_rows: int = 1,
-              increasing: str | None = "t_s") -> RobotLog:
+              increasing: str | None = "t_s", complete: bool = False) -> RobotLog:
+    """The log in ``text``; LogError naming the line. complete=True: refuse a last line without its newline."""
     meta: dict[str, str] = {}
     columns: list[str] | None = None
     rows: list[list[str]] = []
     lines: list[int] = []
     # Lines end at \n only (a \r before it is whitespace): str.splitlines() would also break at form
     # feeds, \x1c-\x1e, \x85 and \u2028 and number the lines unlike every editor.
-    for n, raw in enumerate(text.split("\n"), start=1):
+    split = text.split("\n")
+    cut = complete and split[-1].strip() != ""  # text after the last newline: the write was cut off
+    cut_note = " (the last line has no newline: the log was cut off while it was written)"
+    for n, raw in enumerate(split, start=1):
         line = raw.strip()
         if not line:
             continue
+        if cut and n == len(split) and (line.startswith("#") or columns is None):
+            raise LogError(path, n, "no newline at the end: the log was cut off while it was written")
         if line.startswith("#"):
             body = line[1:].strip()
             if "=" in body:
@@ -65,22 +107,30 @@ def parse_log(text: str, path: str = "<log>", required: tuple[str, ...] = (), mi
             if twice:
                 raise LogError(path, n, f"column {twice[0]!r} appears twice in the header")
             continue
+        last = cut and n == len(split)
         if len(cells) != len(columns):
-            raise LogError(path, n, f"has {len(cells)} cells, the header has {len(columns)}")
+            raise LogError(path, n, f"has {len(cells)} cells, the header has {len(columns)}" + (cut_note if last else ""))
         for c, cell in zip(columns, cells):
             try:
-                x = float(cell)
-            except ValueError:
-                raise LogError(path, n, f"column {c}: not a number: {cell[:20]!r}") from None
-            if not math.isfinite(x):
-                raise LogError(path, n, f"column {c}: not finite: {cell!r}")
+                parse_number(cell)
+            except ValueError as exc:
+                raise LogError(path, n, f"column {c}: {exc}: {cell[:20]!r}") from None
+        if last:
+            raise LogError(path, n, "no newline at the end: the log was cut off while it was written (its last"
+                           " number may be partial)")
         rows.append(cells)
         lines.append(n)
     if columns is None:
         raise LogError(path, None, "no header line")
     if len(rows) < min_rows:
         raise LogError(path, None, f"has {len(rows)} samples, needs at least {min_rows}")
-    log = RobotLog(path, meta, columns, rows, lines)
+    log = RobotLog(path, meta, columns, rows, lines, digest=hashlib.sha256(text.encode("utf-8", "replace")).hexdigest())
+    if FORCE_COLUMN in columns:
+        mags = sorted(abs(x) for x in log.column(FORCE_COLUMN))
+        median = mags[len(mags) // 2]
+        if median >= FORCE_IN_N_KN:
+            log.warnings.append(f"{path}: warning: {FORCE_COLUMN} is {median:g} kN at the median: a force in N, not"
+                                f" kN? (the cell pushes a few kN)")
     if increasing and increasing in columns:
         t = log.column(increasing)
         for i in range(1, len(t)):
@@ -90,9 +140,10 @@ def parse_log(text: str, path: str = "<log>", required: tuple[str, ...] = (), mi
 
 
 def read_log(path: str | Path, **kw) -> RobotLog:
+    """A log file (regular, bounded: files.read_input_text); a last line without its newline is refused."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8-sig")  # a byte-order mark (an editor's) is not part of line 1
-    except (OSError, UnicodeDecodeError) as exc:
-        raise LogError(path, None, f"cannot read: {exc}") from None
-    return parse_log(text, str(path), **kw)
+        text = read_input_text(path)  # a byte-order mark (an editor's) is not part of line 1
+    except InputFileError as exc:
+        raise LogError(path, None, str(exc)) from None
+    return parse_log(text, str(path), complete=True, **kw)

@@ -22,11 +22,19 @@ tol_s = 2 * (q_s / 2 + L1_s * q_F / 2) + 8 ulp_float32(max |s|): the factor 2
 and the 8 ulps cover the float32 rounding of the intermediate results that the
 rounded force changes. ``k`` and ``limited`` must match exactly; ``t_s``
 within 0.005 s + 8 ulps.
+
+Provenance. The module writes ``# job=``, ``# hash=`` and ``# module=`` lines
+(templates/include/cell.j2 OpenLog). Equal signals prove that the job's
+controller computes this log; that the log came from this job's module needs
+these three to be the job's name, resolved-contents hash and module name. A
+log whose lines differ (or are missing) fails with exit 1 naming which, unless
+``--ignore-provenance`` is given (the result line then says so).
 """
 
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -46,6 +54,8 @@ IMPULSE_AT = 1
 IMPULSE_SAMPLES = 300
 SAFETY = 2.0
 ULPS = 8
+#: the log's # key=value lines that name where it came from
+PROVENANCE_KEYS = ("hash", "module", "job")
 
 
 def _ulp32(x: float) -> float:
@@ -98,7 +108,25 @@ def read_weld_log(path):
     return log
 
 
-def replay(log_path, job_path) -> dict:
+def provenance(log, job) -> dict:
+    """{key: {"log": value or None, "job": value, "match": bool}} for the log's hash, module and job name."""
+    expected = {"hash": job.source_hash, "module": job["job"]["module"], "job": job["job"]["name"]}
+    return {k: {"log": log.meta.get(k), "job": expected[k], "match": log.meta.get(k) == expected[k]}
+            for k in PROVENANCE_KEYS}
+
+
+def provenance_problem(prov: dict) -> str | None:
+    """One line naming every provenance key that differs from the job's, or None."""
+    parts = []
+    for key, e in prov.items():
+        if e["match"]:
+            continue
+        parts.append(f"the log has no '# {key}=' line" if e["log"] is None
+                     else f"the log's {key} {e['log']} is not the job's {e['job']}")
+    return "; ".join(parts) or None
+
+
+def replay(log_path, job_path, *, ignore_provenance: bool = False) -> dict:
     log = read_weld_log(log_path)
     job = load_job(job_path)
     if job.kind != "weld":
@@ -127,11 +155,17 @@ def replay(log_path, job_path) -> dict:
                 first = (s, entry["first_k_beyond"])
         signals[s] = entry
     log_hash = log.meta.get("hash")
+    prov = provenance(log, job)
+    problem = provenance_problem(prov)
     return {
         "log": str(log_path), "job": job.display_path, "samples": len(log),
         "job_hash": job.source_hash, "log_hash": log_hash,
         "hash_match": log_hash == job.source_hash if log_hash else None,
-        "ok": first is None,
+        "ok": first is None and (problem is None or ignore_provenance),
+        "signals_ok": first is None,
+        "provenance": prov, "provenance_ok": problem is None, "provenance_problem": problem,
+        "provenance_checked": not ignore_provenance,
+        "warnings": list(log.warnings),
         "first_mismatch": None if first is None else {"signal": first[0], "k": first[1]},
         "signals": signals,
         "_logged": logged, "_recomputed": recomputed, "_limits": dict(job["limits"]), "_stem": job.stem,
@@ -144,11 +178,15 @@ def register(sub) -> None:
     p.add_argument("--job", required=True, help="the job the module was generated from")
     p.add_argument("--json", action="store_true")
     p.add_argument("--plot", metavar="OUT.png", help="logged vs recomputed, Figs. 7-9 style")
+    p.add_argument("--ignore-provenance", action="store_true",
+                   help="pass a log whose # hash=, # module= or # job= line is not the job's (said in the result)")
     p.set_defaults(func=cmd_replay)
 
 
 def cmd_replay(args) -> int:
-    rep = replay(args.log, args.job)
+    rep = replay(args.log, args.job, ignore_provenance=args.ignore_provenance)
+    for w in rep["warnings"]:
+        print(f"fswgen: {w}", file=sys.stderr)
     if args.plot:
         from generator.plots import plot_replay
 
@@ -156,7 +194,7 @@ def cmd_replay(args) -> int:
     if args.json:
         print(json.dumps({k: v for k, v in rep.items() if not k.startswith("_")}, indent=2))
         return 0 if rep["ok"] else 1
-    if not rep["ok"]:
+    if not rep["signals_ok"]:
         s, k = rep["first_mismatch"]["signal"], rep["first_mismatch"]["k"]
         e = rep["signals"][s]
         print(f"mismatch: {s} at k={k} (line {e['line']}): logged {e['logged_value']:.6f}, recomputed"
@@ -168,6 +206,14 @@ def cmd_replay(args) -> int:
     for s, e in rep["signals"].items():
         fk = "-" if e["first_k_beyond"] is None else f"{e['first_k_beyond']} ({e['samples_beyond']} samples)"
         print(f"  {s:10s} {e['tolerance']:10.3g} {e['max_deviation']:10.3g} {e['max_at_k']:6d} {fk:>15s}")
-    print("ok: the log is what the job's controller computes" if rep["ok"] else
-          "MISMATCH: the robot did not run this job's controller on this log's force")
+    if not rep["signals_ok"]:
+        print("MISMATCH: the robot did not run this job's controller on this log's force")
+    elif rep["provenance_ok"]:
+        print("ok: the log is what the job's controller computes, and it names this job (hash, module, job name)")
+    elif rep["provenance_checked"]:
+        print(f"PROVENANCE: the signals match, but {rep['provenance_problem']}: this log was not written by this"
+              " job's module (--ignore-provenance passes it)")
+    else:
+        print(f"ok: the log is what the job's controller computes (provenance not checked, --ignore-provenance:"
+              f" {rep['provenance_problem']})")
     return 0 if rep["ok"] else 1

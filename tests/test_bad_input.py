@@ -233,7 +233,7 @@ def test_logs_as_written_are_accepted(logs, tmp_path):
     r = cli("replay", "w.csv", "--job", "fig7_constant", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     (tmp_path / "s.csv").write_text(logs["steptest_run1"])
-    r = cli("identify", "s.csv", "s.csv", cwd=tmp_path)
+    r = cli("identify", "s.csv", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
 
 
@@ -262,7 +262,7 @@ def _log_cases(logs):
         ("missing column", "replay", w.replace(",F_hat_kN,", ",Fhat,").encode(), [f":{hw + 1}: missing column 'F_hat_kN'"]),
         ("duplicate column", "replay", dup.encode(), [f":{hw + 1}: column 'u' appears twice in the header"]),
         ("control characters in the header", "identify", b"\x00\x01,\x02\n1,2\n", [":1: missing column 'k' (header has '\\x00\\x01,\\x02')"]),
-        ("too short step test", "identify", "\n".join(s.split("\n")[: _header(s.split("\n")) + 40]).encode(),
+        ("too short step test", "identify", "\n".join(s.split("\n")[: _header(s.split("\n")) + 40] + [""]).encode(),
          ["has 39 samples, needs at least 100"]),
         ("infinite force", "identify", _cell(s, 5, 2, "-inf")[0].encode(), [f":{_cell(s, 5, 2, '-inf')[1]}: column F_raw_kN: not finite"]),
         ("form feed does not shift line numbers", "replay", nan_text.replace("# job=", "# jo\x0cb=", 1).encode(),
@@ -287,9 +287,9 @@ def test_bad_log_refused_with_file_and_line(case, logs, tmp_path):
 @pytest.mark.parametrize("command", ["identify", "replay"])
 def test_log_missing_or_a_directory(command, tmp_path):
     extra = ["--job", "fig7_constant"] if command == "replay" else []
-    refused(cli(command, "none.csv", *extra, cwd=tmp_path), "fswgen: none.csv: cannot read", "No such file")
+    refused(cli(command, "none.csv", *extra, cwd=tmp_path), "fswgen: none.csv: cannot read: no such file")
     (tmp_path / "d.csv").mkdir()
-    refused(cli(command, "d.csv", *extra, cwd=tmp_path), "fswgen: d.csv: cannot read", "Is a directory")
+    refused(cli(command, "d.csv", *extra, cwd=tmp_path), "fswgen: d.csv: cannot read: a directory")
 
 
 # ------------------------------------------------------------------------------- RAPID sources
