@@ -112,12 +112,17 @@ def module_origin(path: Path) -> str | None:
     return None
 
 
-def _same_file(label: str, job: Job) -> bool:
-    """Does a header's job label name this job's file? (labels are repository- or cwd-relative, or as given)"""
+def _same_file(label: str, job: Job, module: Path) -> bool:
+    """Does a header's job label name this job's file?
+
+    A label is relative to the repository, or to the working directory of that generate run (usually the
+    folder holding the module's rapid_out/), or as given; each of these bases is tried.
+    """
     if label == job_label(job):
         return True
     mine = job.path.resolve()
-    for base in (REPO_ROOT, Path.cwd()):
+    folder = module.resolve().parent
+    for base in (REPO_ROOT, Path.cwd(), folder.parent, folder):
         try:
             if (base / label).resolve() == mine:
                 return True
@@ -128,7 +133,7 @@ def _same_file(label: str, job: Job) -> bool:
 
 def _check_origin(path: Path, job: Job) -> None:
     label = module_origin(path) if path.exists() else None
-    if label is not None and not _same_file(label, job):
+    if label is not None and not _same_file(label, job, path):
         raise JobError(job.path, "", f"{_shown(path)} was generated from {label}, a different job file;"
                        " --force replaces it")
 

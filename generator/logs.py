@@ -110,14 +110,14 @@ def parse_log(text: str, path: str = "<log>", required: tuple[str, ...] = (), mi
         last = cut and n == len(split)
         if len(cells) != len(columns):
             raise LogError(path, n, f"has {len(cells)} cells, the header has {len(columns)}" + (cut_note if last else ""))
+        if last:  # before the cells: a cut line's last cell is empty or a partial number
+            raise LogError(path, n, "no newline at the end: the log was cut off while it was written (its last"
+                           " number may be partial)")
         for c, cell in zip(columns, cells):
             try:
                 parse_number(cell)
             except ValueError as exc:
                 raise LogError(path, n, f"column {c}: {exc}: {cell[:20]!r}") from None
-        if last:
-            raise LogError(path, n, "no newline at the end: the log was cut off while it was written (its last"
-                           " number may be partial)")
         rows.append(cells)
         lines.append(n)
     if columns is None:

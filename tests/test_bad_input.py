@@ -267,12 +267,34 @@ def _log_cases(logs):
         ("infinite force", "identify", _cell(s, 5, 2, "-inf")[0].encode(), [f":{_cell(s, 5, 2, '-inf')[1]}: column F_raw_kN: not finite"]),
         ("form feed does not shift line numbers", "replay", nan_text.replace("# job=", "# jo\x0cb=", 1).encode(),
          [f":{nan_line}: column F_raw_kN"]),
+        # issue 9: what float() accepts but the robot never writes, and cells the controller cannot hold
+        ("underscore in a number", "replay", _cell(w, 7, 2, "3_7")[0].encode(),
+         [f":{_cell(w, 7, 2, '3_7')[1]}: column F_raw_kN: not a number: '3_7'"]),
+        ("Arabic-Indic digits", "replay", _cell(w, 7, 2, "\u0663.\u0667")[0].encode(),
+         [f":{_cell(w, 7, 2, '3')[1]}: column F_raw_kN: not a number"]),
+        ("fullwidth digits", "identify", _cell(s, 7, 3, "\uff14.\uff12")[0].encode(),
+         [f":{_cell(s, 7, 3, '4')[1]}: column d_cmd_mm: not a number"]),
+        ("beyond float32", "replay", _cell(w, 9, 5, "3.5e38")[0].encode(),
+         [f":{_cell(w, 9, 5, '0')[1]}: column e1_kN: beyond the float32 range: '3.5e38'"]),
+        ("1e308 in a step test", "identify", _cell(s, 50, 2, "1e308")[0].encode(),
+         [f":{_cell(s, 50, 2, '0')[1]}: column F_raw_kN: beyond the float32 range: '1e308'"]),
+        ("1e30 force in a step test", "identify", _cell(s, 50, 2, "1e30")[0].encode(),
+         [f":{_cell(s, 50, 2, '0')[1]}: F_raw_kN must be within +-1e+06 kN, got 1e+30"]),
+        ("last line without its newline", "replay", w.rstrip("\n").encode(),
+         [f":{len(wl) - 1}: no newline at the end: the log was cut off"]),
+        ("last line cut after a comma", "identify", s.rstrip("\n")[: s.rstrip("\n").rindex(",") + 1].encode(),
+         [f":{len(s.split(chr(10))) - 1}: no newline at the end: the log was cut off"]),
+        ("step log cut in the last number", "identify", s.rstrip("\n")[:-3].encode(),
+         [f":{len(s.split(chr(10))) - 1}: no newline at the end"]),
     ]
 
 
 LOG_CASE_IDS = ["empty file", "comments only, no header", "binary garbage", "header only", "nan cell", "time goes back",
                 "truncated mid-row", "missing column", "duplicate column", "control characters in the header",
-                "too short step test", "infinite force", "form feed does not shift line numbers"]
+                "too short step test", "infinite force", "form feed does not shift line numbers",
+                "underscore in a number", "Arabic-Indic digits", "fullwidth digits", "beyond float32",
+                "1e308 in a step test", "1e30 force in a step test", "last line without its newline",
+                "last line cut after a comma", "step log cut in the last number"]
 
 
 @pytest.mark.parametrize("case", LOG_CASE_IDS)
@@ -290,6 +312,47 @@ def test_log_missing_or_a_directory(command, tmp_path):
     refused(cli(command, "none.csv", *extra, cwd=tmp_path), "fswgen: none.csv: cannot read: no such file")
     (tmp_path / "d.csv").mkdir()
     refused(cli(command, "d.csv", *extra, cwd=tmp_path), "fswgen: d.csv: cannot read: a directory")
+
+
+@pytest.mark.parametrize("command", ["identify", "replay"])
+@pytest.mark.parametrize("source", ["fifo", "/dev/zero"])
+def test_log_that_is_a_fifo_or_dev_zero_is_refused_at_once(command, source, tmp_path):
+    """A FIFO used to block the open for a writer; /dev/zero never ends (MemoryError). Read-only, so safe."""
+    if source == "fifo":
+        os.mkfifo(tmp_path / "log.csv")
+        name = "log.csv"
+    else:
+        if not os.path.exists(source):
+            pytest.skip(f"no {source}")
+        name = source
+    extra = ["--job", "fig7_constant"] if command == "replay" else []
+    refused(cli(command, name, *extra, cwd=tmp_path), f"fswgen: {name}: cannot read: not a regular file")
+
+
+def test_the_same_log_twice_is_refused(logs, tmp_path):
+    (tmp_path / "s.csv").write_text(logs["steptest_run1"])
+    refused(cli("identify", "s.csv", "s.csv", cwd=tmp_path), "fswgen: s.csv: the same log as s.csv")
+    (tmp_path / "copy.csv").write_text(logs["steptest_run1"])
+    refused(cli("identify", "s.csv", "copy.csv", "--out", "m.toml", cwd=tmp_path),
+            "the same log as ", "(identical contents)")
+    assert not (tmp_path / "m.toml").exists()
+
+
+def test_force_in_newtons_is_warned_about_exit_code_unchanged(logs, tmp_path):
+    lines = logs["steptest_run1"].split("\n")
+    h = _header(lines)
+    for i in range(h + 1, len(lines)):
+        if lines[i]:
+            c = lines[i].split(",")
+            c[2] = f"{float(c[2]) * 1000:.3f}"  # kN -> N
+            lines[i] = ",".join(c)
+    (tmp_path / "n.csv").write_text("\n".join(lines))
+    r = cli("identify", "n.csv", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert r.stderr.count("\n") == 1 and r.stderr.startswith("fswgen: n.csv: warning: F_raw_kN is "), r.stderr
+    assert "a force in N, not kN?" in r.stderr
+    (tmp_path / "s.csv").write_text(logs["steptest_run1"])
+    assert cli("identify", "s.csv", cwd=tmp_path).stderr == ""  # kN: no warning
 
 
 # ------------------------------------------------------------------------------- RAPID sources

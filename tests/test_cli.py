@@ -67,3 +67,19 @@ def test_design_plot_writes_a_png(tmp_path):
     r = fswgen("design", "fig9_sine", "--plot", str(out))
     assert r.returncode == 0, r.stderr
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("seconds", ["1e-9", "0.04"])
+def test_simulate_less_than_one_sample_exit_2(seconds, tmp_path):
+    """Used to end in a traceback (no samples left after skip_s); T_s = 0.1 s, so 0.04 s rounds to 0 samples."""
+    r = subprocess.run([sys.executable, "-m", "generator.cli", "simulate", "fig7_constant", "--seconds", seconds,
+                        "--trace", str(tmp_path / "t.csv")], capture_output=True, text=True)
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert r.stderr == f"fswgen: --seconds: {float(seconds):g} s is less than one sample (T_s = 0.1 s)\n"
+    assert not (tmp_path / "t.csv").exists()
+
+
+def test_simulate_one_sample_is_a_result():
+    r = fswgen("simulate", "fig7_constant", "--seconds", "0.1", "--json")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["samples"] == 1

@@ -47,6 +47,7 @@ def test_clean_log_replays_exit_0(fig8_log, capsys):
     assert main(["replay", str(fig8_log), "--job", "fig8_steps"]) == 0
     out = capsys.readouterr().out
     assert "ok:" in out and "= log hash" in out
+    assert out.splitlines()[-1].endswith("and it names this job (hash, module, job name)")
 
 
 @pytest.mark.parametrize("k", [0, 57, 123])
@@ -105,3 +106,44 @@ def test_plot(fig8_log, tmp_path):
     out = tmp_path / "r.png"
     assert main(["replay", str(fig8_log), "--job", "fig8_steps", "--plot", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# ------------------------------------------------------------------------------- provenance (issue 9)
+def _with_meta(src: Path, dst: Path, key: str, value: str | None) -> Path:
+    lines = src.read_text().split("\n")
+    i = next(i for i, l in enumerate(lines) if l.startswith(f"# {key}="))
+    if value is None:
+        del lines[i]
+    else:
+        lines[i] = f"# {key}={value}"
+    dst.write_text("\n".join(lines))
+    return dst
+
+
+@pytest.mark.parametrize("key,value,named", [
+    ("hash", "0123456789abcdef", "the log's hash 0123456789abcdef is not the job's "),
+    ("module", "FswOther", "the log's module FswOther is not the job's FswFig8"),
+    ("job", "someone_else", "the log's job someone_else is not the job's "),
+    ("hash", None, "the log has no '# hash=' line"),
+])
+def test_log_of_another_job_fails_provenance_exit_1(fig8_log, tmp_path, capsys, key, value, named):
+    """The signals match (the force and the controller are the same), but the log names another job."""
+    log = _with_meta(fig8_log, tmp_path / "other.csv", key, value)
+    assert main(["replay", str(log), "--job", "fig8_steps"]) == 1
+    out = capsys.readouterr().out
+    last = out.splitlines()[-1]
+    assert last.startswith("PROVENANCE: the signals match, but ") and named in last, last
+    assert "ok:" not in out
+
+
+def test_ignore_provenance_passes_and_says_so(fig8_log, tmp_path, capsys):
+    log = _with_meta(fig8_log, tmp_path / "other.csv", "hash", "0123456789abcdef")
+    assert main(["replay", str(log), "--job", "fig8_steps", "--ignore-provenance"]) == 0
+    last = capsys.readouterr().out.splitlines()[-1]
+    assert last.startswith("ok: ") and "--ignore-provenance" in last and "0123456789abcdef" in last
+    assert main(["replay", str(log), "--job", "fig8_steps", "--json"]) == 1
+    rep = json.loads(capsys.readouterr().out)
+    assert rep["ok"] is False and rep["signals_ok"] is True and rep["provenance_ok"] is False
+    assert rep["provenance"]["hash"] == {"log": "0123456789abcdef", "job": load_job("fig8_steps").source_hash,
+                                         "match": False}
+    assert rep["provenance"]["module"]["match"] and rep["provenance"]["job"]["match"]
