@@ -204,12 +204,14 @@ def test_cli_output_that_is_not_a_regular_file_is_refused(kind, command, tmp_pat
     assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
 
 
-def test_identify_out_and_replay_plot_fifo_refused(tmp_path):
+def test_identify_out_replay_plot_run_trace_fifo_refused(tmp_path):
     os.mkfifo(tmp_path / "model.toml")
     # refused before the log is read: even a missing log does not get that far
     refused(cli("identify", "none.csv", "--out", "model.toml", cwd=tmp_path, timeout=60),
             "fswgen: model.toml: cannot write: a FIFO")
     refused(cli("replay", "none.csv", "--job", "fig7_constant", "--plot", "model.toml", cwd=tmp_path, timeout=60),
+            "fswgen: model.toml: cannot write: a FIFO")
+    refused(cli("run", "none.mod", "--job", "fig7_constant", "--trace", "model.toml", cwd=tmp_path, timeout=60),
             "fswgen: model.toml: cannot write: a FIFO")
     assert stat.S_ISFIFO(os.lstat(tmp_path / "model.toml").st_mode)
 
