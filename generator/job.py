@@ -15,6 +15,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from generator import envelope as env
+from generator.envelope import EnvelopeError
+from generator.files import InputFileError, read_input_text
 from reference import paper
 from reference.design import Design, DesignError, PoleSpec, design
 from reference.model import DynamicModel, StaticModel
@@ -25,11 +28,11 @@ REQUIRED = object()
 FLT32_MAX = 3.4028234663852886e38
 FLT32_MIN_NORMAL = 1.1754943508222875e-38
 
-# The paper's validated envelope (section V). A job may narrow it, never widen it:
-# below 4.17 mm the shoulder leaves the part, beyond 0.5 mm/s the tool may break.
-SAFE_DEPTH_MIN_MM = paper.DEPTH_MIN_MM
-SAFE_DEPTH_MAX_MM = paper.DEPTH_MAX_MM
-SAFE_DEPTH_RATE_MM_S = paper.DEPTH_RATE_MM_S
+# The safety envelope (generator/envelope.py, docs/robot.md): the depth limits of the paper's
+# section V, which a job may narrow, never widen, and every other rule for the robot's sake.
+SAFE_DEPTH_MIN_MM = env.DEPTH_MIN_MM
+SAFE_DEPTH_MAX_MM = env.DEPTH_MAX_MM
+SAFE_DEPTH_RATE_MM_S = env.DEPTH_RATE_MM_S
 
 
 # Smallest |KB1| = |b1| v^alpha w^beta the float32 law may divide by (eq. 27: u = (...) / KB1).
@@ -60,14 +63,15 @@ class Field:
     hi_open: bool = False
     choices: tuple | None = None
     doc: str = ""
+    why: str = ""  # the reason for lo/hi, appended to a range refusal (an envelope rule)
 
 
-def F(default=REQUIRED, lo=None, hi=None, lo_open=False, hi_open=False, doc=""):
-    return Field(float, default, lo, hi, lo_open, hi_open, None, doc)
+def F(default=REQUIRED, lo=None, hi=None, lo_open=False, hi_open=False, doc="", why=""):
+    return Field(float, default, lo, hi, lo_open, hi_open, None, doc, why)
 
 
-def I(default=REQUIRED, lo=None, hi=None, doc=""):
-    return Field(int, default, lo, hi, False, False, None, doc)
+def I(default=REQUIRED, lo=None, hi=None, doc="", why=""):
+    return Field(int, default, lo, hi, False, False, None, doc, why)
 
 
 def S(default=REQUIRED, choices=None, doc=""):
@@ -94,7 +98,8 @@ SCHEMA: dict[str, dict[str, Field]] = {
         "b1": F(0.0122, doc="eq. 16"),
         "b2": F(0.0, doc="eq. 16 drops Table 2's -2.57e-5"),
         "nd": I(5, lo=0, hi=50, doc="communication delay, samples"),
-        "T_s": F(0.1, lo=0.0, hi=1.0, lo_open=True, doc="sample period"),
+        "T_s": F(0.1, lo=0.0, hi=1.0, lo_open=True,
+                 doc="sample period; at least the target's cyclic ITimer minimum (0.1 s, safety envelope R1)"),
     },
     "static": {
         "C": F(6.18e-2, lo=0.0, lo_open=True, doc="eq. 6, with v in mm/s, w in krpm, d in mm, F in kN"),
@@ -104,7 +109,8 @@ SCHEMA: dict[str, dict[str, Field]] = {
     },
     "filter": {
         "R_kN2": F(lo=0.0, lo_open=True, doc="measurement variance (eq. 5)"),
-        "q_ratio": F(paper.KALMAN_Q_RATIO, lo=0.0, lo_open=True, doc="Q = q_ratio * R"),
+        "q_ratio": F(paper.KALMAN_Q_RATIO, lo=0.0, lo_open=True, hi=env.Q_RATIO_MAX, doc="Q = q_ratio * R",
+                     why="safety envelope N4: beyond, the filter gain is 1 to float32"),
         "lambda_per_s": F(0.0, lo=0.0, doc="eq. 1; 0 = random walk"),
     },
     "design": {
@@ -159,11 +165,18 @@ SCHEMA: dict[str, dict[str, Field]] = {
 # corr_axis with corr_sign (-1: deeper = tool moves -z in the work object).
 # Guards of the weld module (issue 6). Each acts on the scaled force reading y of a sample
 # before it is used; a fault holds the depth, stops the traverse and retracts.
+_MACHINE_WHY = "the machine's force maximum, the JR3's axial range; safety envelope G2, G3"
 SCHEMA["guards"] = {
-    "sensor_min_kN": F(0.5, lo=-10.0, hi=10.0, doc="a reading below this is a sensor fault (no weld force is this low)"),
-    "sensor_max_kN": F(6.0, lo=0.0, hi=10.0, lo_open=True, doc="a reading above this is a sensor fault (JR3 axial range 6 kN)"),
-    "force_abort_kN": F(5.5, lo=0.0, hi=10.0, lo_open=True, doc="a force above this stops the weld and retracts"),
-    "frozen_samples": I(10, lo=2, hi=100, doc="this many identical readings in a row: the sensor is lost"),
+    "sensor_min_kN": F(0.5, lo=0.0, hi=env.MACHINE_FORCE_MAX_KN, lo_open=True,
+                       doc="a reading below this is a sensor fault (no weld force is this low; envelope G1)",
+                       why="a dead sensor reading 0 must trip it; safety envelope G1"),
+    "sensor_max_kN": F(6.0, lo=0.0, hi=env.MACHINE_FORCE_MAX_KN, lo_open=True,
+                       doc="a reading above this is a sensor fault (JR3 axial range 6 kN; envelope G2)", why=_MACHINE_WHY),
+    "force_abort_kN": F(5.5, lo=0.0, hi=env.MACHINE_FORCE_MAX_KN, lo_open=True, hi_open=True,
+                        doc="a force above this stops the weld and retracts (envelope G3)", why=_MACHINE_WHY),
+    "frozen_samples": I(10, lo=2, hi=round(env.FROZEN_TIME_MAX_S / env.ITIMER_CYCLIC_MIN_S),
+                        doc="this many identical readings in a row: the sensor is lost (at most 1 s; envelope G4)",
+                        why="frozen_samples * T_s at most 1 s at the 0.1 s ITimer minimum; safety envelope G4"),
     "late_sample_s": F(0.05, lo=0.0, hi=1.0, lo_open=True, doc="a sample that starts this late counts as a trap overrun"),
 }
 
@@ -172,30 +185,34 @@ SCHEMA["robot"] = {
     "force_signal": S("aiFswForce", doc="analog input (AInput) of the axial force sensor"),
     "force_scale_kN_per_V": F(1.0, doc="force = scale * AInput + offset; must not be 0"),
     "force_offset_kN": F(0.0, doc="force = scale * AInput + offset"),
-    "corr_axis": S("z", choices=("x", "y", "z"), doc="path-correction axis of the depth"),
-    "corr_sign": I(-1, lo=-1, hi=1, doc="offset = corr_sign * (d - d0) along corr_axis; -1 or 1"),
+    "corr_axis": S("z", choices=("x", "y", "z"), doc="path-correction axis of the depth; the envelope requires z (T2)"),
+    "corr_sign": I(-1, lo=-1, hi=1, doc="offset = corr_sign * (d - d0) along corr_axis; the envelope requires -1 (T2)"),
     "corr_mode": S("absolute", choices=("absolute", "incremental"),
                    doc="CorrWrite gets the total offset (absolute) or the change since the last sample"),
     "tool": S("tool0", doc="tooldata name"),
     "wobj": S("wobj0", doc="wobjdata name"),
-    "start_mm": Field(list, [0.0, 0.0, 0.0], doc="weld start on the plate surface [x, y, z], work object"),
-    "end_mm": Field(list, [200.0, 0.0, 0.0], doc="weld end on the plate surface [x, y, z], work object"),
-    "orient_quat": Field(list, [0.0, 1.0, 0.0, 0.0], doc="tool orientation [q1, q2, q3, q4] (unit quaternion)"),
+    "start_mm": Field(list, [0.0, 0.0, 0.0], doc="weld start on the plate surface [x, y, z], work object (z up, out of the plate)"),
+    "end_mm": Field(list, [200.0, 0.0, 0.0], doc="weld end on the plate surface, same z as start_mm; path 1-2000 mm (envelope P1, P2)"),
+    "orient_quat": Field(list, [0.0, 1.0, 0.0, 0.0], doc="tool orientation [q1, q2, q3, q4] (unit quaternion; tool z within 3 deg of -z, envelope T1)"),
     "robconf": Field(list, [0, 0, 0, 0], doc="robot configuration [cf1, cf4, cf6, cfx]"),
     "approach_height_mm": F(5.0, lo=0.0, hi=100.0, lo_open=True, doc="approach/retract point above the surface"),
     "travel_speed_mm_s": F(50.0, lo=0.0, hi=250.0, lo_open=True, doc="speed to the approach point"),
-    "plunge_speed_mm_s": F(0.5, lo=0.0, hi=5.0, lo_open=True, doc="plunge from the approach point to d0"),
+    "plunge_speed_mm_s": F(0.5, lo=0.0, hi=SAFE_DEPTH_RATE_MM_S, lo_open=True,
+                           doc="plunge from the approach point to d0; at most limits.depth_rate_mm_s (envelope S1)",
+                           why="the depth-rate limit; safety envelope S1"),
     "dwell_s": F(3.0, lo=0.0, hi=60.0, doc="dwell at d0 before the traverse"),
-    "retract_speed_mm_s": F(5.0, lo=0.0, hi=250.0, lo_open=True, doc="retract to the approach height"),
+    "retract_speed_mm_s": F(5.0, lo=0.0, hi=env.RETRACT_ABOVE_PLATE_MAX_MM_S, lo_open=True,
+                            doc="retract to the approach height, once above the plate (in it: the depth rate; envelope S2)",
+                            why="the cell's speed above the plate; safety envelope S2"),
     "log_device": S(None, doc="file device; default HOME: on irc5, required on s4c"),
-    "log_file": S(None, doc="log file name; default <job.name>.csv"),
+    "log_file": S(None, doc="log file name; default <job.name>.csv; at most 50 characters (envelope L1)"),
 }
 
 # Open-loop plunge-depth step test (Fig. 3, Table 1): depth segments at constant v and spindle speed.
 SCHEMA["steptest"] = {
     "depth_levels_mm": Field(list, [4.191, 4.454, 4.716, 4.454, 4.191], doc="depth of each segment"),
     "durations_s": Field(list, [10.0, 10.0, 10.0, 10.0, 10.0], doc="duration of each segment"),
-    "T_s": F(0.1, lo=0.0, hi=1.0, lo_open=True, doc="sample period of the log"),
+    "T_s": F(0.1, lo=0.0, hi=1.0, lo_open=True, doc="sample period of the log; at least the cyclic ITimer minimum (envelope R1)"),
 }
 
 # Sections each job kind uses; any other section in the file is refused.
@@ -304,13 +321,23 @@ def shipped_jobs() -> list[Path]:
 def load_job(path: str | Path) -> Job:
     """Read and validate a job file; raises JobError with a one-line message."""
     path = find_job(path)
+    return validate(_read_toml(path), path)
+
+
+def _read_toml(path: Path) -> dict:
+    """A TOML file through the bounded reader (regular files only, BOM dropped); JobError naming it."""
+    if path.is_dir():
+        raise JobError(path, "", "cannot read: Is a directory")
     try:
-        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+        return tomllib.loads(read_input_text(path))
+    except InputFileError as exc:
+        raise JobError(path, "", str(exc)) from None
     except tomllib.TOMLDecodeError as exc:
         raise JobError(path, "", f"not valid TOML: {exc}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise JobError(path, "", f"cannot read: {exc}") from None
-    return validate(raw, path)
+
+
+# What `fswgen identify --out` writes (generator/identify.py model_toml): a model file holds all of it.
+MODEL_FILE_KEYS = {"model": ("a1", "a2", "b1", "b2", "nd", "T_s"), "static": ("C", "alpha", "beta", "gamma")}
 
 
 def _merge_model_file(raw: dict, path: Path) -> dict:
@@ -325,14 +352,9 @@ def _merge_model_file(raw: dict, path: Path) -> dict:
     if not isinstance(ref, str):
         raise JobError(path, "model.file", f"must be a string, got {_show(ref)}")
     mpath = (path.parent / ref) if not Path(ref).is_absolute() else Path(ref)
-    try:
-        mraw = tomllib.loads(mpath.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise JobError(path, "model.file", f"no such model file: {mpath}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise JobError(mpath, "", f"cannot read: {exc}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise JobError(mpath, "", f"not valid TOML: {exc}") from None
+    if not mpath.exists() and not mpath.is_symlink():
+        raise JobError(path, "model.file", f"no such model file: {mpath}")
+    mraw = _read_toml(mpath)
     merged = {k: (dict(v) if isinstance(v, dict) else v) for k, v in raw.items()}
     for section in mraw:
         if section not in ("model", "static"):
@@ -346,6 +368,14 @@ def _merge_model_file(raw: dict, path: Path) -> dict:
             if key in target:
                 raise JobError(path, f"{section}.{key}", f"given both in the job and in model.file {ref}")
             target[key] = value
+    # a partial model file must not be completed silently with eq. 16's values
+    for section, keys in MODEL_FILE_KEYS.items():
+        given = mraw.get(section, {})
+        for key in keys:
+            if key not in given:
+                raise JobError(mpath, f"{section}.{key}", "missing: a model file (fswgen identify --out) holds every"
+                               f" key of [model] ({', '.join(MODEL_FILE_KEYS['model'])}) and [static]"
+                               f" ({', '.join(MODEL_FILE_KEYS['static'])})")
     return merged
 
 
@@ -427,16 +457,24 @@ def _check_value(path, where, spec: Field, value):
         if not isinstance(value, list):
             raise JobError(path, where, f"must be an array, got {_show(value)}")
         return value
+    why = f" ({spec.why})" if spec.why else ""
     if spec.lo is not None and (value < spec.lo or (spec.lo_open and value == spec.lo)):
-        raise JobError(path, where, f"must be {'>' if spec.lo_open else '>='} {spec.lo:g}, got {value:g}")
+        raise JobError(path, where, f"must be {'>' if spec.lo_open else '>='} {spec.lo:g}, got {_fmt(value)}{why}")
     if spec.hi is not None and (value > spec.hi or (spec.hi_open and value == spec.hi)):
-        raise JobError(path, where, f"must be {'<' if spec.hi_open else '<='} {spec.hi:g}, got {value:g}")
+        raise JobError(path, where, f"must be {'<' if spec.hi_open else '<='} {spec.hi:g}, got {_fmt(value)}{why}")
     # the robot's num is float32: a value it cannot hold (or holds only as a subnormal) is refused
     if kind is float and abs(value) > FLT32_MAX:
         raise JobError(path, where, f"{value:g} is beyond the robot's float32 num (max {FLT32_MAX:.7g})")
     if kind is float and 0.0 < abs(value) < FLT32_MIN_NORMAL:
         raise JobError(path, where, f"{value:g} is below the robot's smallest normal float32 num ({FLT32_MIN_NORMAL:.7g})")
     return value
+
+
+def _fmt(value) -> str:
+    """A number for a message; an integer too long for a float is told by its length."""
+    if isinstance(value, int) and abs(value) >= 10**15:
+        return f"an integer of {len(str(abs(value)))} digits"
+    return f"{value:g}"
 
 
 def _finite(x) -> bool:
@@ -463,18 +501,12 @@ def _numbers(path, where, value, *, positive=False, min_len=1):
     return out
 
 
-def _check_reference_against_guards(job: Job) -> None:
-    """A reference the guards would stop is refused: it could never be welded."""
-    from reference.references import make_reference
-
-    spec = {k: v for k, v in job["reference"].items() if v is not None}
-    ref = make_reference(spec, job["model"]["T_s"])
-    n = 20000  # long enough to cover every segment and period of the shipped reference kinds
-    lo, hi, g = ref.min_kN(n), ref.max_kN(n), job["guards"]
-    if hi >= g["force_abort_kN"]:
-        raise JobError(job.path, "reference", f"reaches {hi:g} kN, at or above guards.force_abort_kN ({g['force_abort_kN']:g} kN)")
-    if lo <= g["sensor_min_kN"]:
-        raise JobError(job.path, "reference", f"goes down to {lo:g} kN, at or below guards.sensor_min_kN ({g['sensor_min_kN']:g} kN)")
+def _envelope(job: Job, check, *args) -> None:
+    """Run one of generator/envelope.py's checks; a breach is a JobError naming the file, key and rule."""
+    try:
+        check(job, *args)
+    except EnvelopeError as exc:
+        raise JobError(job.path, exc.key, str(exc)) from None
 
 
 def _check_guards(job: Job) -> None:
@@ -495,15 +527,10 @@ def _check_robot(job: Job) -> None:
             raise JobError(path, f"robot.{key}", f"needs {n} values, got {len(vals)}")
     if any(not isinstance(c, int) or isinstance(c, bool) for c in rob["robconf"]):
         raise JobError(path, "robot.robconf", "must be integers")
-    norm = math.sqrt(sum(q * q for q in rob["orient_quat"]))
-    if abs(norm - 1.0) > 1e-6:
-        raise JobError(path, "robot.orient_quat", f"must be a unit quaternion, norm is {norm:.9g}")
     if rob["corr_sign"] == 0:
         raise JobError(path, "robot.corr_sign", "must be -1 or 1, got 0")
     if rob["force_scale_kN_per_V"] == 0.0:
         raise JobError(path, "robot.force_scale_kN_per_V", "must not be 0")
-    if math.dist(rob["start_mm"], rob["end_mm"]) < 1.0:
-        raise JobError(path, "robot.end_mm", "must be at least 1 mm from robot.start_mm")
 
 
 def _check_steptest(job: Job) -> None:
@@ -535,6 +562,7 @@ def _check_cross(job: Job) -> None:
     if lim["depth_min_mm"] >= lim["depth_max_mm"]:
         raise JobError(path, "limits.depth_min_mm", f"must be below limits.depth_max_mm ({lim['depth_max_mm']:g})")
     _check_robot(job)
+    _envelope(job, env.check_cell)
     if job.kind == "weld":
         _check_guards(job)
     if job.kind == "steptest":
@@ -564,7 +592,6 @@ def _check_cross(job: Job) -> None:
         _numbers(path, "reference.values_kN", ref["values_kN"], positive=True)
     if kind in ("sinusoid", "triangle") and ref["amplitude_kN"] >= ref["mean_kN"]:
         raise JobError(path, "reference.amplitude_kN", "must be below reference.mean_kN (force stays positive)")
-    _check_reference_against_guards(job)
     des = job["design"]
     if des["poles"] is not None:
         poles = des["poles"]
@@ -591,6 +618,7 @@ def _check_cross(job: Job) -> None:
         raise JobError(path, key, f"the desired poles cannot be computed: {exc}") from None
     _check_gain(job)
     _check_reference_range(job)
+    _envelope(job, env.check_guards, force_range_kN(job), reference_values(job))
 
 
 def _process_factor(job: Job) -> float:
@@ -630,22 +658,26 @@ def force_range_kN(job: Job) -> tuple[float, float]:
     return (gain * lim["depth_min_mm"] ** st["gamma"] / factor, gain * lim["depth_max_mm"] ** st["gamma"] * factor)
 
 
+def reference_values(job: Job) -> list[tuple[str, float]]:
+    """(key, kN) of every force a weld job's reference reaches: its level(s), table values, mean -+ amplitude."""
+    ref = job["reference"]
+    kind = ref["kind"]
+    if kind == "constant":
+        return [("reference.level_kN", ref["level_kN"])]
+    if kind in ("steps", "table"):
+        key = "levels_kN" if kind == "steps" else "values_kN"
+        return [(f"reference.{key}[{i}]", float(x)) for i, x in enumerate(ref[key])]
+    return [("reference.mean_kN", ref["mean_kN"] - ref["amplitude_kN"]),
+            ("reference.amplitude_kN", ref["mean_kN"] + ref["amplitude_kN"])]
+
+
 def _check_reference_range(job: Job) -> None:
-    ref, lim, pr = job["reference"], job["limits"], job["process"]
+    lim, pr = job["limits"], job["process"]
     try:
         lo, hi = force_range_kN(job)
     except OverflowError:
         raise JobError(job.path, "static.gamma", f"d^gamma overflows for gamma = {job['static']['gamma']:g}") from None
-    kind = ref["kind"]
-    if kind == "constant":
-        values = [("reference.level_kN", ref["level_kN"])]
-    elif kind in ("steps", "table"):
-        key = "levels_kN" if kind == "steps" else "values_kN"
-        values = [(f"reference.{key}[{i}]", float(x)) for i, x in enumerate(ref[key])]
-    else:
-        values = [("reference.mean_kN", ref["mean_kN"] - ref["amplitude_kN"]),
-                  ("reference.amplitude_kN", ref["mean_kN"] + ref["amplitude_kN"])]
-    for key, r in values:
+    for key, r in reference_values(job):
         if not lo <= r <= hi:
             factor = lim["force_model_factor"] or DEFAULT_FORCE_MODEL_FACTOR
             raise JobError(job.path, key, f"{r:g} kN is outside the force range the depth limits allow at"

@@ -1,0 +1,434 @@
+"""The safety envelope: what a job may ask of the robot, stated once.
+
+Every number a job is held to for the robot's sake is a named constant here, and every
+rule is one entry of RULES (id, keys, the rule, its number, why). generator/job.py enforces
+them when a job is loaded (check_cell, check_guards; a refusal names the key and the rule
+id), docs/robot.md "Safety envelope" is RULES as a table (rules_markdown, kept in step by
+tests/test_envelope.py), and for_job gives verify the same numbers to check traces against.
+
+Conventions: the work object's z axis is the plate normal pointing OUT of the plate (a
+z-up work object on the plate surface); the weld path lies on the surface (depth 0); the
+depth d grows into the plate, along -z.
+
+This module does not import generator.job (job.py imports it); a rule breach raises
+EnvelopeError(key, message), which job.py turns into a JobError naming the file.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from generator.rapid_format import MAX_STRING, PREDEFINED, RapidFormatError, check_identifier
+from reference import paper
+
+# --------------------------------------------------------------------------- the numbers
+# Depth (paper section V). A job may narrow these, never widen them: below 4.17 mm the
+# shoulder leaves the part, beyond 0.5 mm/s the tool may break.
+DEPTH_MIN_MM = paper.DEPTH_MIN_MM
+DEPTH_MAX_MM = paper.DEPTH_MAX_MM
+DEPTH_RATE_MM_S = paper.DEPTH_RATE_MM_S
+
+# Path (robot.start_mm, robot.end_mm)
+PLANE_TOL_MM = 0.01  # start and end z may differ by this (1/60 of the 0.63 mm depth window)
+COORD_MAX_MM = 5000.0  # |x|, |y|, |z| in the work object; beyond the reach of any ABB arm (IRB 8700: 4.2 m)
+PATH_LENGTH_MIN_MM = 1.0
+PATH_LENGTH_MAX_MM = 2000.0  # 1000 s at the slowest modelled traverse (2 mm/s): 10000 samples
+
+# Tool axis and depth direction (robot.orient_quat, corr_axis, corr_sign)
+QUAT_NORM_TOL = 1e-6  # |q| - 1
+TOOL_TILT_MAX_DEG = 3.0  # tool z axis from the plate's inward normal; FSW heads tilt 0-3 deg
+CORR_AXIS = "z"  # the depth correction goes along the plate normal ...
+CORR_SIGN = -1  # ... into the plate: offset = -(d - d0) along z of a z-up work object
+INTO_PLATE = (0.0, 0.0, -1.0)  # unit vector in the work object along which the depth grows
+
+# Speeds in and above the plate (robot.plunge_speed_mm_s, robot.retract_speed_mm_s)
+RETRACT_ABOVE_PLATE_MAX_MM_S = 250.0  # above the plate (robot limit of the cell); in it: the depth rate
+
+# Force guards (weld jobs, [guards])
+MACHINE_FORCE_MAX_KN = 6.0  # the JR3 sensor's axial range (the shipped guards' value): no force beyond it is measured
+FORCE_MARGIN_KN = 0.5  # about 4 sigma of the shipped jobs' sensor noise (0.12 kN)
+FROZEN_TIME_MAX_S = 1.0  # a lost sensor is noticed within one second
+
+
+@dataclass(frozen=True)
+class ITimerMinimum:
+    cyclic_s: float
+    single_s: float
+
+
+# Shortest ITimer period per target, recalled from ABB's ITimer page (unverified): the sample
+# period of a module (one cyclic ITimer) must be at least cyclic_s.
+ITIMER_MIN_S = {
+    "irc5": ITimerMinimum(cyclic_s=0.1, single_s=0.01),
+    "s4c": ITimerMinimum(cyclic_s=0.1, single_s=0.01),
+}
+ITIMER_CYCLIC_MIN_S = min(t.cyclic_s for t in ITIMER_MIN_S.values())
+
+# Sizes. A steps reference or step test looks its segment up by a loop over the segments every
+# sample: 1000 segments make a 58 ms trap (weld; step test 54 ms) of a 0.1 s period under the
+# interpreter's trap cost model (50 us per statement, 1 ms per I/O; Fig. 8's trap takes 9 ms);
+# 5000 segments overran 916 times.
+SEGMENTS_MAX = 1000
+SAMPLES_MAX = 36000  # one hour (plant.seconds' maximum) at the 0.1 s ITimer minimum
+TABLE_VALUES_MAX = 10000  # one value per sample of the longest weld (PATH_LENGTH_MAX_MM at 2 mm/s)
+
+# Kalman filter (filter.q_ratio). At Q/R = 1e6 the steady-state gain is 1 - 1e-6: the filter
+# passes the reading through. Beyond, 1 - K approaches float32 resolution, and at about 4e15 the
+# steady-state formula K = (-q + sqrt(q^2 + 4q)) / 2 cancels to 0 in float64 (ZeroDivisionError).
+Q_RATIO_MAX = 1e6
+
+# Log file (robot.log_device, robot.log_file). OpenLog's ERROR handler writes this message with
+# the file name appended: that string, like the device path, must fit RAPID's 80 characters
+# (templates/include/cell.j2, open_log; tests/test_envelope.py checks the template holds it).
+LOG_OPEN_MESSAGE = "FSW: cannot open the log file "
+LOG_FILE_MAX = MAX_STRING - len(LOG_OPEN_MESSAGE)  # 50
+
+# ABB predefined data by type (RAPID technical reference, from memory): robot.tool and
+# robot.wobj must not name data of another type. tool0 and wobj0 are allowed for their own type.
+PREDEFINED_DATA = {
+    "speeddata": tuple(f"v{n}" for n in (5, 10, 20, 30, 40, 50, 60, 80, 100, 150, 200, 300, 400, 500, 600, 800,
+                                         1000, 1500, 2000, 2500, 3000, 4000, 5000, 6000, 7000))
+                 + ("vmax",) + tuple(f"vrot{n}" for n in (1, 2, 5, 10, 20, 50, 100))
+                 + tuple(f"vlin{n}" for n in (10, 20, 50, 100, 200, 500, 1000)),
+    "zonedata": ("fine",) + tuple(f"z{n}" for n in (0, 1, 5, 10, 15, 20, 30, 40, 50, 60, 80, 100, 150, 200)),
+    "tooldata": ("tool0",),
+    "wobjdata": ("wobj0",),
+    "loaddata": ("load0",),
+    "stoppointdata": ("inpos20", "inpos50", "inpos100", "stoptime0_5", "stoptime1_0", "stoptime1_5",
+                      "fllwtime0_5", "fllwtime1_0", "fllwtime1_5"),
+    "num": ("pi",),
+}
+
+
+# --------------------------------------------------------------------------- the rules
+@dataclass(frozen=True)
+class Rule:
+    id: str
+    keys: str
+    rule: str
+    why: str
+
+
+RULES = (
+    Rule("P1", "robot.start_mm, robot.end_mm",
+         f"start and end at the same height z in the work object (within {PLANE_TOL_MM:g} mm)",
+         "the depth limits are relative to the nominal path: a path that leaves the plate plane takes the tool"
+         " into the plate whatever depth is commanded (end z = -150 mm ended 154 mm deep)"),
+    Rule("P2", "robot.start_mm, robot.end_mm",
+         f"every coordinate within +-{COORD_MAX_MM:g} mm; path length in [{PATH_LENGTH_MIN_MM:g}, {PATH_LENGTH_MAX_MM:g}] mm",
+         "a bounded weld, in the robot's reach; the length bounds the samples of a run"),
+    Rule("T1", "robot.orient_quat",
+         f"a unit quaternion (|q| within {QUAT_NORM_TOL:g} of 1) whose tool z axis is within {TOOL_TILT_MAX_DEG:g} deg"
+         " of the plate's inward normal (-z of the work object)",
+         "the tool plunges along its axis: a tool pointing elsewhere is driven sideways or away from the plate"),
+    Rule("T2", "robot.corr_axis, robot.corr_sign",
+         f"corr_axis = \"{CORR_AXIS}\" and corr_sign = {CORR_SIGN}",
+         "the depth correction goes along the plate normal, deeper = into the plate (z-up work object)"),
+    Rule("S1", "robot.plunge_speed_mm_s",
+         "at most limits.depth_rate_mm_s",
+         "the plunge into the metal is a depth change like any other: above the rate the tool may break"),
+    Rule("S2", "robot.retract_speed_mm_s",
+         f"at most {RETRACT_ABOVE_PLATE_MAX_MM_S:g} mm/s (above the plate); the generated code retracts at"
+         " limits.depth_rate_mm_s until the tool is above the plate, and only then at retract_speed",
+         "the retract out of the metal is a depth change too; above the plate only the cell's speed limit applies"),
+    Rule("G1", "guards.sensor_min_kN, robot.force_offset_kN",
+         f"> 0 and > robot.force_offset_kN, and at most the lowest force the depth limits allow"
+         f" (F(depth_min) / force_model_factor) less {FORCE_MARGIN_KN:g} kN",
+         "a dead sensor (0 V reads force_offset_kN) must trip it; a lawful force must not"),
+    Rule("G2", "guards.sensor_max_kN",
+         f"at most {MACHINE_FORCE_MAX_KN:g} kN; at least the highest force the depth limits allow"
+         f" (F(depth_max) * force_model_factor) plus {FORCE_MARGIN_KN:g} kN, or {MACHINE_FORCE_MAX_KN:g} kN when that is lower",
+         "no reading beyond the sensor's range is believed; a lawful force is not a sensor fault"),
+    Rule("G3", "guards.force_abort_kN",
+         f"at least every reference value plus {FORCE_MARGIN_KN:g} kN, at most guards.sensor_max_kN and below"
+         f" {MACHINE_FORCE_MAX_KN:g} kN",
+         "the weld stops before the force leaves what the sensor measures, and not on the reference itself"),
+    Rule("G4", "guards.frozen_samples",
+         f"frozen_samples * model.T_s at most {FROZEN_TIME_MAX_S:g} s",
+         "a lost sensor stops the weld within a second (frozen_samples = 100 welded 917 samples blind)"),
+    Rule("R1", "model.T_s, steptest.T_s",
+         "at least the target's cyclic ITimer minimum: "
+         + ", ".join(f"{t} {m.cyclic_s:g} s" for t, m in ITIMER_MIN_S.items())
+         + " (single " + ", ".join(f"{m.single_s:g} s" for m in ITIMER_MIN_S.values()) + "; recalled, unverified)",
+         "the module samples with one cyclic ITimer; a shorter period is not what the controller runs"),
+    Rule("N1", "plant.seconds, robot.end_mm",
+         f"at most {SAMPLES_MAX} samples: plant.seconds / T_s and path length / process.v_mm_s / T_s",
+         "bounded runs of verify and of the module"),
+    Rule("N2", "reference.levels_kN, steptest.depth_levels_mm",
+         f"at most {SEGMENTS_MAX} segments",
+         "the module finds the segment by a loop every sample; more segments overrun the period"),
+    Rule("N3", "reference.values_kN",
+         f"at most {TABLE_VALUES_MAX} values",
+         "one value per sample of the longest weld; a bounded module"),
+    Rule("N4", "filter.q_ratio",
+         f"at most {Q_RATIO_MAX:g}",
+         "beyond, the filter gain is 1 to float32 and the steady-state formula divides by zero"),
+    Rule("L1", "robot.log_device, robot.log_file",
+         f"device + file at most {MAX_STRING} characters; file at most {LOG_FILE_MAX} (OpenLog's message"
+         f" \"{LOG_OPEN_MESSAGE}\" + file must fit {MAX_STRING})",
+         "RAPID strings hold 80 characters: a longer name made OpenLog's ERROR handler fail (ERR_STRTOOLONG)"),
+    Rule("I1", "robot.tool, robot.wobj",
+         "valid RAPID identifiers for the target (not reserved words), not a predefined name of another"
+         " type (tool0 and wobj0 are allowed)",
+         "the module passes them as tooldata and wobjdata (tool = \"v1000\" names a speeddata)"),
+)
+RULE_IDS = {r.id for r in RULES}
+
+
+def rules_markdown() -> str:
+    """RULES as the table of docs/robot.md "Safety envelope"."""
+    rows = ["| rule | keys | the rule | why |", "|---|---|---|---|"]
+    for r in RULES:
+        rows.append(f"| {r.id} | `{r.keys.replace(', ', '`, `')}` | {r.rule.replace('|', '/')} | {r.why} |")
+    return "\n".join(rows)
+
+
+class EnvelopeError(ValueError):
+    """A job outside the envelope: ``key`` is the dotted key, str() the message with the rule id."""
+
+    def __init__(self, key: str, message: str, rule: str):
+        assert rule in RULE_IDS, rule
+        self.key, self.rule = key, rule
+        super().__init__(f"{message} (safety envelope {rule}, docs/robot.md)")
+
+
+def _num(x) -> str:
+    return f"{x:.6g}"
+
+
+# --------------------------------------------------------------------------- the geometry
+def tool_axis(q) -> tuple[float, float, float]:
+    """The tool frame's z axis in the work object, from an ABB quaternion [q1, q2, q3, q4] (q1 scalar)."""
+    w, x, y, z = (float(c) for c in q)
+    n2 = w * w + x * x + y * y + z * z
+    return (2.0 * (x * z + w * y) / n2, 2.0 * (y * z - w * x) / n2, 1.0 - 2.0 * (x * x + y * y) / n2)
+
+
+def tool_tilt_deg(q) -> float:
+    """Angle between the tool z axis and the plate's inward normal INTO_PLATE."""
+    cos = sum(a * b for a, b in zip(tool_axis(q), INTO_PLATE))
+    return math.degrees(math.acos(max(-1.0, min(1.0, cos))))
+
+
+# --------------------------------------------------------------------------- the checks
+def check_cell(job) -> None:
+    """Rules P, T, S, R, N, L, I on a job whose values passed the schema (both kinds)."""
+    rob, kind = job["robot"], job.kind
+    start, end = rob["start_mm"], rob["end_mm"]
+    for key, p in (("robot.start_mm", start), ("robot.end_mm", end)):
+        for i, c in enumerate(p):
+            if abs(c) > COORD_MAX_MM:
+                raise EnvelopeError(f"{key}[{i}]", f"{_num(c)} mm is beyond +-{COORD_MAX_MM:g} mm", "P2")
+    dz = end[2] - start[2]
+    if abs(dz) > PLANE_TOL_MM:
+        raise EnvelopeError("robot.end_mm", f"z = {_num(end[2])} mm, robot.start_mm z = {_num(start[2])} mm:"
+                            f" the weld path must lie in the plate plane (same z within {PLANE_TOL_MM:g} mm)", "P1")
+    length = math.dist(start, end)
+    if not PATH_LENGTH_MIN_MM <= length <= PATH_LENGTH_MAX_MM:
+        raise EnvelopeError("robot.end_mm", f"the path is {_num(length)} mm long: must be in"
+                            f" [{PATH_LENGTH_MIN_MM:g}, {PATH_LENGTH_MAX_MM:g}] mm from robot.start_mm", "P2")
+    norm = math.sqrt(sum(c * c for c in rob["orient_quat"]))
+    if abs(norm - 1.0) > QUAT_NORM_TOL:
+        raise EnvelopeError("robot.orient_quat", f"must be a unit quaternion, norm is {norm:.9g}", "T1")
+    tilt = tool_tilt_deg(rob["orient_quat"])
+    if tilt > TOOL_TILT_MAX_DEG:
+        ax = ", ".join(f"{c:.4g}" + "" for c in tool_axis(rob["orient_quat"]))
+        raise EnvelopeError("robot.orient_quat", f"the tool z axis [{ax}] is {tilt:.4g} deg from the plate's inward"
+                            f" normal [0, 0, -1] of the work object: at most {TOOL_TILT_MAX_DEG:g} deg", "T1")
+    if rob["corr_axis"] != CORR_AXIS:
+        raise EnvelopeError("robot.corr_axis", f"{rob['corr_axis']!r}: the depth goes along the plate normal,"
+                            f" corr_axis = \"{CORR_AXIS}\"", "T2")
+    if rob["corr_sign"] != CORR_SIGN:
+        raise EnvelopeError("robot.corr_sign", f"{rob['corr_sign']}: deeper must go into the plate (-z of the"
+                            f" work object), corr_sign = {CORR_SIGN}", "T2")
+    rate = job["limits"]["depth_rate_mm_s"]
+    if rob["plunge_speed_mm_s"] > rate:
+        raise EnvelopeError("robot.plunge_speed_mm_s", f"{_num(rob['plunge_speed_mm_s'])} mm/s is above"
+                            f" limits.depth_rate_mm_s ({_num(rate)} mm/s): the plunge is a depth change", "S1")
+    if rob["retract_speed_mm_s"] > RETRACT_ABOVE_PLATE_MAX_MM_S:
+        raise EnvelopeError("robot.retract_speed_mm_s", f"{_num(rob['retract_speed_mm_s'])} mm/s is above the"
+                            f" cell's {RETRACT_ABOVE_PLATE_MAX_MM_S:g} mm/s above the plate", "S2")
+    period_key = "model.T_s" if kind == "weld" else "steptest.T_s"
+    T_s = sample_period_s(job)
+    target = job["job"]["target"]
+    itimer = ITIMER_MIN_S[target]
+    if T_s < itimer.cyclic_s:
+        raise EnvelopeError(period_key, f"{_num(T_s)} s is below the cyclic ITimer minimum of {target}"
+                            f" ({itimer.cyclic_s:g} s)", "R1")
+    n = job["plant"]["seconds"] / T_s
+    if n > SAMPLES_MAX:
+        raise EnvelopeError("plant.seconds", f"{_num(n)} samples of {_num(T_s)} s: at most {SAMPLES_MAX}", "N1")
+    n = length / job["process"]["v_mm_s"] / T_s
+    if n > SAMPLES_MAX:
+        raise EnvelopeError("robot.end_mm", f"the traverse lasts {_num(n)} samples of {_num(T_s)} s:"
+                            f" at most {SAMPLES_MAX}", "N1")
+    if kind == "weld":
+        ref = job["reference"]
+        for key in ("levels_kN", "durations_s"):
+            if isinstance(ref[key], list) and len(ref[key]) > SEGMENTS_MAX:
+                raise EnvelopeError(f"reference.{key}", f"{len(ref[key])} segments: at most {SEGMENTS_MAX}", "N2")
+        if isinstance(ref["values_kN"], list) and len(ref["values_kN"]) > TABLE_VALUES_MAX:
+            raise EnvelopeError("reference.values_kN", f"{len(ref['values_kN'])} values: at most {TABLE_VALUES_MAX}", "N3")
+        if job["filter"]["q_ratio"] > Q_RATIO_MAX:
+            raise EnvelopeError("filter.q_ratio", f"{_num(job['filter']['q_ratio'])}: at most {Q_RATIO_MAX:g}", "N4")
+    else:
+        for key in ("depth_levels_mm", "durations_s"):
+            if len(job["steptest"][key]) > SEGMENTS_MAX:
+                raise EnvelopeError(f"steptest.{key}", f"{len(job['steptest'][key])} segments: at most {SEGMENTS_MAX}",
+                                    "N2")
+    _check_log_path(job)
+    _check_names(job)
+
+
+def sample_period_s(job) -> float:
+    return job["model"]["T_s"] if job.kind == "weld" else job["steptest"]["T_s"]
+
+
+def log_path(job) -> tuple[str, str]:
+    """The log device and file name the module opens (defaults: HOME:, <job.name>.csv)."""
+    rob = job["robot"]
+    device = rob["log_device"] if rob["log_device"] is not None else "HOME:"
+    file = rob["log_file"] if rob["log_file"] is not None else f"{job['job']['name']}.csv"
+    return device, file
+
+
+def _check_log_path(job) -> None:
+    rob = job["robot"]
+    device, file = log_path(job)
+    file_key = "robot.log_file" if rob["log_file"] is not None else "job.name"
+    # the escaped form counts (rapid_string), the stricter reading of the limit
+    n_file = len(file.replace("\\", "\\\\").replace('"', '""'))
+    n_device = len(device.replace("\\", "\\\\").replace('"', '""'))
+    if n_file > LOG_FILE_MAX:
+        raise EnvelopeError(file_key, f"log file name of {n_file} characters, RAPID strings hold at most {MAX_STRING}"
+                            f" and OpenLog's message adds {len(LOG_OPEN_MESSAGE)}: at most {LOG_FILE_MAX}", "L1")
+    if n_device + n_file > MAX_STRING:
+        raise EnvelopeError("robot.log_device", f"device {device!r} and file {file!r} make {n_device + n_file}"
+                            f" characters: at most {MAX_STRING}", "L1")
+
+
+def predefined_type(name: str) -> str | None:
+    """The type of ABB predefined data ``name`` (case-insensitive), else None."""
+    low = name.lower()
+    for typ, names in PREDEFINED_DATA.items():
+        if low in names:
+            return typ
+    return None
+
+
+def _check_names(job) -> None:
+    rob, target = job["robot"], job["job"]["target"]
+    for key, typ in (("robot.tool", "tooldata"), ("robot.wobj", "wobjdata")):
+        name = rob[key.split(".")[1]]
+        try:
+            check_identifier(name, target, key, declared=False)
+        except RapidFormatError as exc:
+            msg = str(exc)
+            raise EnvelopeError(key, msg.split(": ", 1)[1] if msg.startswith(key + ": ") else msg, "I1") from None
+        own = predefined_type(name)
+        if own is not None and own != typ:
+            raise EnvelopeError(key, f"{name!r} is predefined {own}, not {typ}", "I1")
+        if own is None and name.lower() in PREDEFINED:
+            raise EnvelopeError(key, f"{name!r} is a predefined RAPID name (a type, routine or data), not {typ}", "I1")
+    if rob["tool"].lower() == rob["wobj"].lower():
+        raise EnvelopeError("robot.wobj", f"{rob['wobj']!r} is also robot.tool: one name, two types", "I1")
+
+
+def check_guards(job, force_range_kN: tuple[float, float], reference_values: list[tuple[str, float]]) -> None:
+    """Rules G1-G4 of a weld job: force_range_kN from job.force_range_kN, reference_values every
+    (key, value) the reference reaches (its levels, table values, mean -+ amplitude)."""
+    g, T_s = job["guards"], job["model"]["T_s"]
+    lo, hi = force_range_kN
+    offset = job["robot"]["force_offset_kN"]
+    smin, smax, abort = g["sensor_min_kN"], g["sensor_max_kN"], g["force_abort_kN"]
+    if not smin > offset:
+        raise EnvelopeError("guards.sensor_min_kN", f"{_num(smin)} kN: a dead sensor (0 V) reads robot.force_offset_kN"
+                            f" = {_num(offset)} kN, which must trip it: must be above that", "G1")
+    if smin > lo - FORCE_MARGIN_KN:
+        raise EnvelopeError("guards.sensor_min_kN", f"{_num(smin)} kN: at most the lowest force the depth limits allow"
+                            f" ({lo:.4g} kN) less {FORCE_MARGIN_KN:g} kN = {lo - FORCE_MARGIN_KN:.4g} kN", "G1")
+    if smax > MACHINE_FORCE_MAX_KN:
+        raise EnvelopeError("guards.sensor_max_kN", f"{_num(smax)} kN is beyond the machine's {MACHINE_FORCE_MAX_KN:g} kN"
+                            " (the JR3's axial range)", "G2")
+    need = min(hi + FORCE_MARGIN_KN, MACHINE_FORCE_MAX_KN)
+    if smax < need:
+        raise EnvelopeError("guards.sensor_max_kN", f"{_num(smax)} kN: at least the highest force the depth limits allow"
+                            f" ({hi:.4g} kN) plus {FORCE_MARGIN_KN:g} kN, or {MACHINE_FORCE_MAX_KN:g} kN: {need:.4g} kN", "G2")
+    key, top = max(reference_values, key=lambda kv: kv[1])
+    if abort < top + FORCE_MARGIN_KN:
+        raise EnvelopeError("guards.force_abort_kN", f"{_num(abort)} kN: at least the highest reference value ({key}"
+                            f" = {_num(top)} kN) plus {FORCE_MARGIN_KN:g} kN", "G3")
+    if abort > smax:
+        raise EnvelopeError("guards.force_abort_kN", f"{_num(abort)} kN is above guards.sensor_max_kN ({_num(smax)} kN)", "G3")
+    if not abort < MACHINE_FORCE_MAX_KN:
+        raise EnvelopeError("guards.force_abort_kN", f"{_num(abort)} kN: must be below the machine's"
+                            f" {MACHINE_FORCE_MAX_KN:g} kN (the JR3's axial range)", "G3")
+    frozen_s = g["frozen_samples"] * T_s
+    if frozen_s > FROZEN_TIME_MAX_S * (1.0 + 1e-12):
+        raise EnvelopeError("guards.frozen_samples", f"{g['frozen_samples']} samples of {_num(T_s)} s = {frozen_s:.4g} s:"
+                            f" a lost sensor must stop the weld within {FROZEN_TIME_MAX_S:g} s", "G4")
+
+
+# --------------------------------------------------------------------------- the numbers of one job
+@dataclass(frozen=True)
+class Envelope:
+    """The envelope's bounds for one accepted job (units in the names); verify checks traces against it."""
+
+    kind: str
+    target: str
+    T_s: float  # sample period
+    itimer_cyclic_min_s: float
+    itimer_single_min_s: float
+    depth_min_mm: float  # the job's limits (inside the paper's)
+    depth_max_mm: float
+    depth_rate_mm_s: float
+    depth_step_max_mm: float  # depth_rate_mm_s * T_s: the largest depth change per sample (float64)
+    plate_z_mm: float  # the plate surface's z in the work object (the path's z)
+    into_plate: tuple  # unit vector in the work object along which the depth grows
+    below_plate_max_mm: float  # the tool tip never lower than plate_z_mm - this (= depth_max_mm)
+    start_mm: tuple
+    end_mm: tuple
+    path_length_mm: float
+    approach_height_mm: float
+    plunge_speed_max_mm_s: float  # = depth_rate_mm_s
+    retract_in_plate_speed_max_mm_s: float  # = depth_rate_mm_s, until the tool is above the plate
+    retract_above_plate_speed_max_mm_s: float
+    samples_max: int
+    machine_force_max_kN: float
+    # weld jobs only (None for a step test)
+    force_min_kN: float | None = None  # the steady force the depth limits allow (job.force_range_kN)
+    force_max_kN: float | None = None
+    sensor_min_kN: float | None = None
+    sensor_max_kN: float | None = None
+    force_abort_kN: float | None = None
+    frozen_samples: int | None = None
+    frozen_time_s: float | None = None  # frozen_samples * T_s: a dead sensor stops the weld within this
+
+
+def for_job(job) -> Envelope:
+    """The envelope of an accepted job (generator.job.load_job has checked it)."""
+    from generator.job import force_range_kN
+
+    rob, lim = job["robot"], job["limits"]
+    T_s = sample_period_s(job)
+    itimer = ITIMER_MIN_S[job["job"]["target"]]
+    weld = {}
+    if job.kind == "weld":
+        g = job["guards"]
+        lo, hi = force_range_kN(job)
+        weld = dict(force_min_kN=lo, force_max_kN=hi, sensor_min_kN=g["sensor_min_kN"], sensor_max_kN=g["sensor_max_kN"],
+                    force_abort_kN=g["force_abort_kN"], frozen_samples=g["frozen_samples"],
+                    frozen_time_s=g["frozen_samples"] * T_s)
+    return Envelope(
+        kind=job.kind, target=job["job"]["target"], T_s=T_s,
+        itimer_cyclic_min_s=itimer.cyclic_s, itimer_single_min_s=itimer.single_s,
+        depth_min_mm=lim["depth_min_mm"], depth_max_mm=lim["depth_max_mm"], depth_rate_mm_s=lim["depth_rate_mm_s"],
+        depth_step_max_mm=lim["depth_rate_mm_s"] * T_s,
+        plate_z_mm=float(rob["start_mm"][2]), into_plate=INTO_PLATE, below_plate_max_mm=lim["depth_max_mm"],
+        start_mm=tuple(float(c) for c in rob["start_mm"]), end_mm=tuple(float(c) for c in rob["end_mm"]),
+        path_length_mm=math.dist(rob["start_mm"], rob["end_mm"]), approach_height_mm=rob["approach_height_mm"],
+        plunge_speed_max_mm_s=lim["depth_rate_mm_s"], retract_in_plate_speed_max_mm_s=lim["depth_rate_mm_s"],
+        retract_above_plate_speed_max_mm_s=RETRACT_ABOVE_PLATE_MAX_MM_S, samples_max=SAMPLES_MAX,
+        machine_force_max_kN=MACHINE_FORCE_MAX_KN, **weld,
+    )
