@@ -119,7 +119,7 @@ RULES = (
          f"every coordinate within +-{COORD_MAX_MM:g} mm; path length in [{PATH_LENGTH_MIN_MM:g}, {PATH_LENGTH_MAX_MM:g}] mm",
          "a bounded weld, in the robot's reach; the length bounds the samples of a run"),
     Rule("T1", "robot.orient_quat",
-         f"a unit quaternion (|q| within {QUAT_NORM_TOL:g} of 1) whose tool z axis is within {TOOL_TILT_MAX_DEG:g} deg"
+         f"a unit quaternion (norm within {QUAT_NORM_TOL:g} of 1) whose tool z axis is within {TOOL_TILT_MAX_DEG:g} deg"
          " of the plate's inward normal (-z of the work object)",
          "the tool plunges along its axis: a tool pointing elsewhere is driven sideways or away from the plate"),
     Rule("T2", "robot.corr_axis, robot.corr_sign",

@@ -165,15 +165,17 @@ SCHEMA: dict[str, dict[str, Field]] = {
 # corr_axis with corr_sign (-1: deeper = tool moves -z in the work object).
 # Guards of the weld module (issue 6). Each acts on the scaled force reading y of a sample
 # before it is used; a fault holds the depth, stops the traverse and retracts.
-_MACHINE_WHY = "the machine's force maximum, the JR3's axial range; safety envelope G2, G3"
+_MACHINE_WHY = "the machine's force maximum, the JR3's axial range; safety envelope {}"
 SCHEMA["guards"] = {
     "sensor_min_kN": F(0.5, lo=0.0, hi=env.MACHINE_FORCE_MAX_KN, lo_open=True,
                        doc="a reading below this is a sensor fault (no weld force is this low; envelope G1)",
                        why="a dead sensor reading 0 must trip it; safety envelope G1"),
     "sensor_max_kN": F(6.0, lo=0.0, hi=env.MACHINE_FORCE_MAX_KN, lo_open=True,
-                       doc="a reading above this is a sensor fault (JR3 axial range 6 kN; envelope G2)", why=_MACHINE_WHY),
+                       doc="a reading above this is a sensor fault (JR3 axial range 6 kN; envelope G2)",
+                       why=_MACHINE_WHY.format("G2")),
     "force_abort_kN": F(5.5, lo=0.0, hi=env.MACHINE_FORCE_MAX_KN, lo_open=True, hi_open=True,
-                        doc="a force above this stops the weld and retracts (envelope G3)", why=_MACHINE_WHY),
+                        doc="a force above this stops the weld and retracts (envelope G3)",
+                        why=_MACHINE_WHY.format("G3")),
     "frozen_samples": I(10, lo=2, hi=round(env.FROZEN_TIME_MAX_S / env.ITIMER_CYCLIC_MIN_S),
                         doc="this many identical readings in a row: the sensor is lost (at most 1 s; envelope G4)",
                         why="frozen_samples * T_s at most 1 s at the 0.1 s ITimer minimum; safety envelope G4"),
