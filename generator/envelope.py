@@ -301,8 +301,8 @@ def _check_log_path(job) -> None:
     n_file = len(file.replace("\\", "\\\\").replace('"', '""'))
     n_device = len(device.replace("\\", "\\\\").replace('"', '""'))
     if n_file > LOG_FILE_MAX:
-        raise EnvelopeError(file_key, f"log file name of {n_file} characters, RAPID strings hold at most {MAX_STRING}"
-                            f" and OpenLog's message adds {len(LOG_OPEN_MESSAGE)}: at most {LOG_FILE_MAX}", "L1")
+        raise EnvelopeError(file_key, f"{n_file} characters, RAPID strings hold at most {MAX_STRING} and OpenLog's"
+                            f" message adds {len(LOG_OPEN_MESSAGE)} to the log file name: at most {LOG_FILE_MAX}", "L1")
     if n_device + n_file > MAX_STRING:
         raise EnvelopeError("robot.log_device", f"device {device!r} and file {file!r} make {n_device + n_file}"
                             f" characters: at most {MAX_STRING}", "L1")

@@ -207,10 +207,12 @@ def test_reference_func_per_kind(ref, lines):
     ({}, ["corr_ofs.z := CORR_SIGN * (d - D0);", "CONST num CORR_SIGN := -1;",
           "MoveL Offs(P_END, 0, 0, CORR_SIGN * D0), V_WELD, fine, tool0 \\WObj:=wobj0 \\Corr;",
           'CONST string LOG_DEVICE := "HOME:";', 'CONST string LOG_FILE := "fig7_constant.csv";']),
-    ({"corr_axis": "x", "corr_sign": 1, "corr_mode": "incremental", "tool": "tFsw", "wobj": "wPlate",
-      "force_signal": "aiJr3Fz", "log_device": "TEMP:", "log_file": "run.csv", "start_mm": [10, 20.5, 30]},
-     ["corr_ofs.x := CORR_SIGN * (d - d_prev);", "CONST num CORR_SIGN := 1;",
-      "MoveL Offs(P_END, CORR_SIGN * D0, 0, 0), V_WELD, fine, tFsw \\WObj:=wPlate \\Corr;",
+    # (the safety envelope allows the depth along z only, deeper = -z: generator/envelope.py T2)
+    ({"corr_axis": "z", "corr_sign": -1, "corr_mode": "incremental", "tool": "tFsw", "wobj": "wPlate",
+      "force_signal": "aiJr3Fz", "log_device": "TEMP:", "log_file": "run.csv", "start_mm": [10, 20.5, 30],
+      "end_mm": [210, 20.5, 30]},
+     ["corr_ofs.z := CORR_SIGN * (d - d_prev);", "CONST num CORR_SIGN := -1;",
+      "MoveL Offs(P_END, 0, 0, CORR_SIGN * D0), V_WELD, fine, tFsw \\WObj:=wPlate \\Corr;",
       "y := F_SCALE * AInput(aiJr3Fz) + F_OFFSET;", 'CONST string LOG_DEVICE := "TEMP:";',
       "CONST robtarget P_START := [[10, 20.5, 30], [0, 1, 0, 0], [0, 0, 0, 0], [9E+09,"]),
 ])

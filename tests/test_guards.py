@@ -83,8 +83,10 @@ def test_no_guard_trips_on_the_nominal_plant():
 def test_u_not_positive_goes_to_the_shallow_limit_not_deeper():
     # a huge force offset makes the law ask for u <= 0: the depth only ever decreases to D_MIN
     raw = tomllib.loads((JOBS_DIR / "fig7_constant.toml").read_text())
-    raw["guards"] = {"sensor_max_kN": 10.0, "force_abort_kN": 9.9}
     job = validate(raw, JOBS_DIR / "fig7_constant.toml")
+    # guards beyond the safety envelope (a job may not ask for them), set past the loader: this test is
+    # about the law, and the 7.7 kN the offset gives must not trip the 6 kN machine-maximum guards
+    job.sections["guards"].update(sensor_max_kN=10.0, force_abort_kN=9.9)
     program = load_program(render(job), "fig7_u.mod")
     r, log = run(faulty(job, offset_kN=4.0), program=program, job=job)
     d, u = log.column("d_cmd_mm"), log.column("u")
