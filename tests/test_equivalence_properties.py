@@ -141,14 +141,15 @@ def weld_jobs(draw, near_shipped: bool = False):
         "offset_kN": _rounded(draw(_u(-0.3, 0.6)), 3),
         "gain_scale": _rounded(draw(_u(0.8, 1.25)), 3),
     }
-    # the cell: correction along one axis, the weld path along another, 100-300 samples
-    axis = draw(st.sampled_from("xyz"))
-    travel = draw(st.sampled_from([a for a in "xyz" if a != axis]))
+    # the cell: correction along the plate normal z, deeper = -z, the weld path along x or y in the
+    # plate plane (the safety envelope, generator/envelope.py P1 and T2), 100-300 samples
+    axis = "z"
+    travel = draw(st.sampled_from("xy"))
     samples = draw(st.integers(100, 300))
     length = _rounded(v * T_S * (samples + 0.5), 6)
     end = [0.0, 0.0, 0.0]
     end["xyz".index(travel)] = length
-    robot = {"corr_axis": axis, "corr_sign": draw(st.sampled_from([-1, 1])),
+    robot = {"corr_axis": axis, "corr_sign": -1, "plunge_speed_mm_s": raw["limits"]["depth_rate_mm_s"],  # envelope S1
              "corr_mode": draw(st.sampled_from(["absolute", "incremental"])), "end_mm": end}
     if raw["job"]["target"] == "s4c":
         robot["log_device"] = "ram1disk:"
@@ -263,6 +264,7 @@ depth_rate_mm_s = 0.4785
 [robot]
 corr_mode = "incremental"
 end_mm = [51.3603, 0.0, 0.0]
+plunge_speed_mm_s = 0.4785
 """
 
 
