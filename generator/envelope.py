@@ -233,7 +233,7 @@ def check_cell(job) -> None:
         raise EnvelopeError("robot.orient_quat", f"must be a unit quaternion, norm is {norm:.9g}", "T1")
     tilt = tool_tilt_deg(rob["orient_quat"])
     if tilt > TOOL_TILT_MAX_DEG:
-        ax = ", ".join(f"{c:.4g}" + "" for c in tool_axis(rob["orient_quat"]))
+        ax = ", ".join(f"{c:.4g}" for c in tool_axis(rob["orient_quat"]))
         raise EnvelopeError("robot.orient_quat", f"the tool z axis [{ax}] is {tilt:.4g} deg from the plate's inward"
                             f" normal [0, 0, -1] of the work object: at most {TOOL_TILT_MAX_DEG:g} deg", "T1")
     if rob["corr_axis"] != CORR_AXIS:
