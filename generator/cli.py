@@ -33,6 +33,7 @@ def _design_report(job) -> dict:
     f = job["filter"]
     kf = KalmanFilter(R=f["R_kN2"], Q=f["q_ratio"] * f["R_kN2"], lam_per_s=f["lambda_per_s"], T_s=model.T_s)
     d = job["design"]
+    spec = job.pole_spec()
     return {
         "job": job.display_path,
         "job_hash": job.source_hash,
@@ -53,8 +54,9 @@ def _design_report(job) -> dict:
         "gains": {"g1": des.gains.g1, "g2": des.gains.g2, "g3": des.gains.g3},
         "desired": (
             {"poles": d["poles"]} if d["poles"] is not None
-            else {"tau_s": d["tau_s"], "wn_rad_s": d["wn_rad_s"], "zeta": d["zeta"]}
+            else {"tau_s": spec.tau_s, "wn_rad_s": spec.wn_rad_s, "zeta": spec.zeta}
         ),
+        "method": d["method"] or "poles",
         "closed_loop": {
             "poles": [_pair(p) for p in des.achieved_poles],
             "desired_poles": [_pair(p) for p in des.desired_poles],
@@ -84,7 +86,8 @@ def _print_design(rep: dict) -> None:
     des = rep["desired"]
     spec = (f"tau={des['tau_s']:g} s, wn={des['wn_rad_s']:g} rad/s, zeta={des['zeta']:g}" if "tau_s" in des
             else f"poles {des['poles']}")
-    print(f"desired        {spec}")
+    method = " (robust search)" if rep["method"] == "robust" else ""
+    print(f"desired        {spec}{method}")
     print(f"               z^3 {cl['polynomial'][1]:+.5g} z^2 {cl['polynomial'][2]:+.5g} z {cl['polynomial'][3]:+.5g}")
     print(f"gains          g1={g['g1']:.5g} g2={g['g2']:.5g} g3={g['g3']:.4g}")
     print(f"closed loop    poles {fmt(cl['poles'])}")
@@ -95,20 +98,58 @@ def _print_design(rep: dict) -> None:
           f" preview {rep['preview_samples']} samples")
 
 
-def cmd_design(args) -> int:
-    job = load_job(args.job or DEFAULT_JOB)
-    rep = _design_report(job)
-    if args.plot:
-        from generator.plots import plot_design
-        from generator.robustness import design_responses
+def _robust_args(args) -> tuple[dict[int, str], float | None, float | None]:
+    """--exclude RUN=REASON (repeatable), --gain-factor F, --rho-max R: checked, or UsageError."""
+    from reference import paper
 
-        plot_design(job.dynamic_model(), job.design(), design_responses(job), Path(args.plot),
-                    title=f"{job.stem}: design on the job's model")
+    if not args.robust:
+        for opt, val in (("--rho-max", args.rho_max), ("--gain-factor", args.gain_factor), ("--exclude", args.exclude)):
+            if val:
+                raise UsageError(f"{opt}: only with --robust")
+    exclude = {}
+    for item in args.exclude or []:
+        run, sep, reason = item.partition("=")
+        run = run.strip().removeprefix("run").strip()
+        if not sep or not reason.strip() or not run.isdigit() or int(run) not in paper.TABLE2:
+            raise UsageError(f"--exclude: expected RUN=REASON with RUN one of Table 2's runs 1-10, got {item!r}")
+        exclude[int(run)] = reason.strip()
+    if args.rho_max is not None and not 0.5 <= args.rho_max < 1.0:
+        raise UsageError(f"--rho-max: must be in [0.5, 1), got {args.rho_max:g}")
+    if args.gain_factor is not None and not 1.0 < args.gain_factor <= 4.0:
+        raise UsageError(f"--gain-factor: must be in (1, 4], got {args.gain_factor:g}")
+    return exclude, args.rho_max, args.gain_factor
+
+
+def cmd_design(args) -> int:
+    exclude, rho_max, gain_factor = _robust_args(args)
+    job = load_job(args.job or DEFAULT_JOB)
+    if job.kind != "weld":
+        raise JobError(job.path, "job.kind", f"design needs a weld job, got {job.kind!r}")
+    rep = _design_report(job)
+    if args.robust:
+        from generator.robustness import robust_report
+
+        rep.update(robust_report(job, rho_max, exclude, gain_factor))
+    if args.plot:
+        if args.robust:
+            from generator.plots import plot_robust
+
+            plot_robust(job, rep, Path(args.plot))
+        else:
+            from generator.plots import plot_design
+            from generator.robustness import design_responses
+
+            plot_design(job.dynamic_model(), job.design(), design_responses(job), Path(args.plot),
+                        title=f"{job.stem}: design on the job's model")
     if args.json:
         print(json.dumps(rep, indent=2))
     else:
         _print_design(rep)
-    return 0
+        if args.robust:
+            from generator.robustness import print_robust
+
+            print_robust(rep)
+    return 0 if not args.robust or rep["robust"]["pass"] else 1
 
 
 def cmd_simulate(args) -> int:
@@ -174,7 +215,17 @@ def build_parser() -> argparse.ArgumentParser:
     d = sub.add_parser("design", help="model, gains, closed-loop poles of a job")
     d.add_argument("job", nargs="?", help=f"job file or shipped job name (default {DEFAULT_JOB})")
     d.add_argument("--json", action="store_true")
-    d.add_argument("--plot", help="closed-loop responses and the pole-zero map (PNG)")
+    d.add_argument("--plot", help="closed-loop responses and the pole-zero map (PNG); with --robust the Nyquist"
+                   " curves with margins and spectral radii, the job's design beside the suggested one")
+    d.add_argument("--robust", action="store_true", help="the linear loop on the robust plant set (eq. 16 or the"
+                   " job's model and Table 2 runs 1-10, nd - 1..nd + 1, both hypotheses), margins, a suggested"
+                   " specification; exit 1 when a case's spectral radius is above rho-max")
+    d.add_argument("--rho-max", type=float, help="with --robust: bound on every case's spectral radius"
+                   " (default design.rho_max, 0.97)")
+    d.add_argument("--gain-factor", type=float, metavar="F", help="with --robust: also every plant with its gain"
+                   " x 1/F and x F")
+    d.add_argument("--exclude", action="append", metavar="RUN=REASON", help="with --robust: leave Table 2 run RUN"
+                   " out of the plant set (the reason is printed); repeatable")
     d.set_defaults(func=cmd_design)
 
     s = sub.add_parser("simulate", help="the reference closed loop on the job's simulated plant")

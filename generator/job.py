@@ -113,6 +113,14 @@ SCHEMA: dict[str, dict[str, Field]] = {
         "zeta": F(0.9, lo=0.0, lo_open=True, doc="damping ratio of the pole pair"),
         "poles": Field(list, None, doc="explicit poles [[re, im], ...] (3); overrides tau/wn/zeta"),
         "preview_samples": I(0, lo=0, hi=50, doc="reference preview beyond r(k+1); nd removes the lag"),
+        "method": S(None, choices=("poles", "robust"), doc=(
+            "unset or poles: the gains place the poles of tau_s, wn_rad_s, zeta (or poles); robust: the gains"
+            " of the fastest specification whose worst spectral radius over the robust plant set (the job's"
+            " model and Table 2 runs 1-10, nd - 1..nd + 1, both hypotheses) stays at or below rho_max - 0.005"
+            " (the search rule of reference/loop_analysis.py; tau_s, wn_rad_s and zeta are then not used)")),
+        "rho_max": F(None, lo=0.5, hi=1.0, hi_open=True, doc=(
+            "the robust check's bound on the spectral radius of every case (unset: 0.97, every mode's time"
+            " constant at most 3.3 s); method robust designs for it, every weld module's header states the check")),
     },
     "limits": {
         "depth_min_mm": F(SAFE_DEPTH_MIN_MM, lo=SAFE_DEPTH_MIN_MM, hi=SAFE_DEPTH_MAX_MM, doc="shallow depth limit (shoulder contact, section V); a job may narrow the paper's limits, never widen them"),
@@ -272,7 +280,37 @@ class Job:
         d = self["design"]
         if d["poles"] is not None:
             return [complex(re, im) for re, im in d["poles"]]
-        return PoleSpec(d["tau_s"], d["wn_rad_s"], d["zeta"]).poles(self["model"]["T_s"])
+        return self.pole_spec().poles(self["model"]["T_s"])
+
+    @property
+    def rho_max(self) -> float:
+        from reference.loop_analysis import DEFAULT_RHO_MAX
+
+        r = self["design"]["rho_max"]
+        return DEFAULT_RHO_MAX if r is None else r
+
+    def filter_constants(self) -> tuple[float, float, float]:
+        """(K, phi, Kf): steady-state Kalman gain, exp(-lambda T), the plant's inverse-filter gain."""
+        from reference.loop_analysis import filter_constants
+
+        f = self["filter"]
+        return filter_constants(f["R_kN2"], f["q_ratio"], f["lambda_per_s"], self["model"]["T_s"])
+
+    def pole_spec(self) -> PoleSpec | None:
+        """(tau, wn, zeta) of the design: the job's, or the robust search's; None for explicit poles."""
+        d = self["design"]
+        if d["poles"] is not None:
+            return None
+        if d["method"] == "robust":
+            from reference.loop_analysis import robust_search
+
+            K, phi, kf = self.filter_constants()
+            found = robust_search(self.dynamic_model(), K, phi, kf, self.rho_max)
+            if found is None:
+                raise DesignError(f"no specification of the robust search keeps every case at or below"
+                                  f" design.rho_max - 0.005 = {self.rho_max - 0.005:g} (fswgen design --robust shows the cases)")
+            return found.spec
+        return PoleSpec(d["tau_s"], d["wn_rad_s"], d["zeta"])
 
     def design(self) -> Design:
         return design(self.dynamic_model(), self.desired_poles())
@@ -566,6 +604,8 @@ def _check_cross(job: Job) -> None:
         raise JobError(path, "reference.amplitude_kN", "must be below reference.mean_kN (force stays positive)")
     _check_reference_against_guards(job)
     des = job["design"]
+    if des["poles"] is not None and des["method"] == "robust":
+        raise JobError(path, "design.poles", 'not used with design.method = "robust" (the search chooses the poles)')
     if des["poles"] is not None:
         poles = des["poles"]
         if len(poles) != 3:

@@ -171,3 +171,77 @@ def plot_replay(rep: dict, path: Path) -> None:
     ax_f.set_title(f"{Path(rep['log']).name} vs {rep['_stem']}: {status}")
     fig.tight_layout()
     _save(fig, path)
+
+
+def plot_robust(job, rep: dict, path: Path) -> None:
+    """`fswgen design --robust --plot`: Nyquist curves of L (loop broken at the plant input) for every case of
+    the robust plant set, the nominal loops bold with their margins (top), and the spectral radius of every
+    case (bottom); the job's design on the left, the suggested one on the right."""
+    import numpy as np
+
+    from generator.robustness import loop_of, robust_options
+    from reference.design import Gains
+    from reference.loop_analysis import loop_frequency_response, plant_set
+
+    rb, sg = rep["robust"], rep["suggested"]
+    designs = [("job's design", Gains(**rep["gains"]), rb["cases"], rep["margins"])]
+    if sg is not None:
+        designs.append((f"suggested: tau {sg['tau_s']:g} s, wn {sg['wn_rad_s']:g} rad/s, zeta {sg['zeta']:g}",
+                        Gains(*sg["gains"]), None, sg["margins"]))
+    options = robust_options({e["run"]: e["reason"] for e in rb["excluded"]}, rb["gain_factor"])
+    plants = plant_set(job.dynamic_model(), job.filter_constants()[2], options)
+    rho_max = rb["rho_max"]
+    T = job["model"]["T_s"]
+    w = np.geomspace(0.05, np.pi / T, 1500)
+    fig, axes = plt.subplots(2, len(designs), figsize=(5.2 * len(designs), 8.4), squeeze=False,
+                             gridspec_kw={"height_ratios": [1.6, 1]})
+    th = np.linspace(0, 2 * np.pi, 300)
+    for col, (title, gains, cases, mg) in enumerate(designs):
+        ctrl = loop_of(job, gains)
+        ax, axr = axes[0, col], axes[1, col]
+        rhos = []
+        for p in plants:
+            from reference.loop_analysis import spectral_radius
+
+            rho = spectral_radius(ctrl, p)
+            rhos.append(rho)
+            L = loop_frequency_response(ctrl, p, w)
+            color = "tab:red" if rho >= 1.0 else ("tab:orange" if rho > rho_max else "0.7")
+            ax.plot(L.real, L.imag, color=color, lw=0.5, alpha=0.6)
+        for hyp, style in (("filtered", "-"), ("raw", "--")):
+            nominal = next(p for p in plants if p.nd == job["model"]["nd"] and p.hypothesis == hyp)
+            L = loop_frequency_response(ctrl, nominal, w)
+            m = mg[hyp]
+            dm = m["delay_margin_s"]
+            ax.plot(L.real, L.imag, color="tab:blue", lw=1.6, ls=style,
+                    label=(f"nominal, {hyp}: GM {m['gain_margin']:.2f}, PM {m['phase_margin_deg']:.1f} deg,"
+                           f" DM {dm:.3g} s, Ms {m['ms']:.2f}"))
+        ax.plot(np.cos(th), np.sin(th), color="0.5", lw=0.6, ls=":")
+        ms_f = mg["filtered"]["ms"]
+        ax.plot(-1 + np.cos(th) / ms_f, np.sin(th) / ms_f, color="tab:blue", lw=0.6, ls=":")
+        ax.plot([-1], [0], "k+", ms=10, mew=1.5)
+        ax.set_xlim(-3.0, 1.5)
+        ax.set_ylim(-2.5, 2.5)
+        ax.set_aspect("equal")
+        ax.grid(alpha=0.3)
+        ax.set_xlabel("Re L")
+        ax.set_ylabel("Im L")
+        ax.legend(fontsize=6.5, loc="lower left")
+        worst = max(rhos)
+        n_bad = sum(r >= 1.0 for r in rhos)
+        ax.set_title(f"{title}\nworst rho {worst:.4f}, {n_bad} of {len(rhos)} cases unstable", fontsize=9)
+        x = np.arange(len(rhos))
+        colors = ["tab:red" if r >= 1.0 else ("tab:orange" if r > rho_max else "tab:green") for r in rhos]
+        axr.scatter(x, rhos, c=colors, s=10)
+        axr.axhline(1.0, color="tab:red", lw=0.8)
+        axr.axhline(rho_max, color="tab:orange", lw=0.8, ls="--", label=f"rho_max {rho_max:g}")
+        labels = [p.label for p in plants]
+        starts = [i for i in range(len(labels)) if i == 0 or labels[i] != labels[i - 1]]
+        axr.set_xticks(starts, [labels[i] for i in starts], rotation=60, fontsize=6.5, ha="right")
+        axr.set_ylabel("spectral radius per case")
+        axr.set_ylim(min(0.85, min(rhos) - 0.01), max(1.05, worst + 0.02))
+        axr.grid(alpha=0.3)
+        axr.legend(fontsize=7, loc="upper right")
+    fig.suptitle(f"{job.stem}: robust check (grey: rho <= {rho_max:g}, orange: above, red: unstable)", fontsize=10)
+    fig.tight_layout()
+    _save(fig, path)

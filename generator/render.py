@@ -275,6 +275,7 @@ def _common(job: Job, kind_title: str) -> dict:
         "description": textwrap.wrap(desc, 90) if desc else [],
         "process": job["process"],
         "limits": job["limits"],
+        "robust_lines": [],
     }
 
 
@@ -330,6 +331,12 @@ def weld_context(job: Job) -> dict:
     ref = config.reference_signal(job)
     des = job.design()
     d = job["design"]
+    if d["method"] == "robust":  # the header states the searched specification
+        spec = job.pole_spec()
+        d = dict(d, tau_s=spec.tau_s, wn_rad_s=spec.wn_rad_s, zeta=spec.zeta)
+    from generator.robustness import header_lines
+
+    ctx["robust_lines"] = [_text(job, "design", line) for line in header_lines(job)]
     ctx.update(
         nd=nd,
         preview=preview,

@@ -138,6 +138,10 @@ def robustness(job_path=None) -> dict:
     if job.kind != "weld":
         raise JobError(job.path, "job.kind", f"robustness needs a weld job, got {job.kind!r}")
     nd = job["model"]["nd"]
+    from reference.loop_analysis import LoopPlant, spectral_radius
+
+    ctrl = loop_of(job, job.design().gains)
+    kf = job.filter_constants()[2]
     cases = []
     for label, model, v, w in plants():
         v = job["process"]["v_mm_s"] if v is None else v
@@ -148,6 +152,9 @@ def robustness(job_path=None) -> dict:
             for hyp in ("filtered", "raw"):
                 c = _case(job, model, v, w, nd_plant, hyp)
                 c["plant"] = label
+                # the exact linear loop (reference/loop_analysis.py): >= 1 is unstable whatever the limits do
+                c["linear_rho"] = spectral_radius(ctrl, LoopPlant(model.a1, model.a2, model.b1, model.b2, nd_plant,
+                                                                  hyp, 1.0, kf, label))
                 cases.append(c)
     return {
         "job": job.display_path, "job_hash": job.source_hash,
@@ -158,6 +165,8 @@ def robustness(job_path=None) -> dict:
                   "seed": job["plant"]["seed"]},
         "cases": cases,
         "unstable": sum(1 for c in cases if not c["stable"]),
+        "linear_unstable": sum(1 for c in cases if c["linear_rho"] >= 1.0),
+        "linear_worst_rho": max(c["linear_rho"] for c in cases),
     }
 
 
@@ -170,8 +179,8 @@ def table_markdown(rep: dict) -> str:
     rows = {}
     for c in rep["cases"]:
         rows.setdefault((c["plant"], c["nd_plant"]), {})[c["hypothesis"]] = c
-    head = ("| plant | v, rpm | nd | stable | overshoot % | settling s | ss error N | noise std N |\n"
-            "|---|---|---|---|---|---|---|---|")
+    head = ("| plant | v, rpm | nd | stable | linear rho | overshoot % | settling s | ss error N | noise std N |\n"
+            "|---|---|---|---|---|---|---|---|---|")
     lines = [head]
     for (plant, nd), hs in rows.items():
         f, r = hs["filtered"], hs["raw"]
@@ -179,7 +188,8 @@ def table_markdown(rep: dict) -> str:
             _fmt(None if h[key] is None else h[key] * scale, spec) for h in (f, r))
         stable = " / ".join("yes" if h["stable"] else ("**no** (lc)" if h["limited_tail_fraction"] > 0.25 else "**no**")
                             for h in (f, r))
-        lines.append(f"| {plant} | {f['v_mm_s']:g}, {f['spindle_rpm']:g} | {nd} | {stable} | {pair('overshoot_pct', '.1f')}"
+        rho = " / ".join(f"**{h['linear_rho']:.3f}**" if h["linear_rho"] >= 1.0 else f"{h['linear_rho']:.3f}" for h in (f, r))
+        lines.append(f"| {plant} | {f['v_mm_s']:g}, {f['spindle_rpm']:g} | {nd} | {stable} | {rho} | {pair('overshoot_pct', '.1f')}"
                      f" | {pair('settling_time_s', '.1f')} | {pair('steady_state_error_kN', '.1f', 1000.0)}"
                      f" | {pair('noise_std_N', '.0f')} |")
     return "\n".join(lines)
@@ -232,6 +242,186 @@ def cmd_robustness(args) -> int:
         print(table_markdown(rep))
     else:
         print(f"controller of {rep['job']} on {len(rep['cases'])} plants (each cell: hypothesis filtered / raw)")
-        print(table_markdown(rep).replace("|---|---|---|---|---|---|---|---|\n", ""))
-        print(f"{rep['unstable']} of {len(rep['cases'])} cases unstable or not settled")
+        print(table_markdown(rep).replace("|---|---|---|---|---|---|---|---|---|\n", ""))
+        print(f"{rep['unstable']} of {len(rep['cases'])} cases unstable or not settled; {rep['linear_unstable']} with the"
+              f" linear loop's spectral radius >= 1 (worst {rep['linear_worst_rho']:.4f}; bold)")
     return 0
+
+
+# --------------------------------------------------------------------------- the linear robust check (issue 10)
+COST_NOTE = ("on the exact model tracking does not depend on the gains (f = r delayed by nd); with model mismatch"
+             " or when a limit acts, recovery follows the slowest design pole (fig8 steps settle in 6.1 s with"
+             " tau 1.5 s instead of 4.1 s with the paper's 0.9 s)")
+
+
+def robust_options(exclude: dict[int, str] | None = None, gain_factor: float | None = None):
+    from reference.loop_analysis import PlantSetOptions
+
+    return PlantSetOptions(exclude_runs=tuple(sorted(exclude or {})), gain_factor=gain_factor)
+
+
+def _nominal_plant(job, hypothesis: str):
+    from reference.loop_analysis import LoopPlant
+
+    m = job.dynamic_model()
+    return LoopPlant(m.a1, m.a2, m.b1, m.b2, m.nd, hypothesis, 1.0, job.filter_constants()[2], "nominal")
+
+
+def loop_of(job, gains):
+    """The job's controller with these gains, as reference.loop_analysis sees it."""
+    from reference.loop_analysis import loop_controller
+
+    K, phi, _ = job.filter_constants()
+    return loop_controller(job.dynamic_model(), gains, K, phi)
+
+
+def _margins(job, gains) -> dict:
+    from reference.loop_analysis import margins, stable_delays
+
+    out = {}
+    for hyp in ("filtered", "raw"):
+        ctrl, plant = loop_of(job, gains), _nominal_plant(job, hyp)
+        s = margins(ctrl, plant).summary()
+        s["stable_delays"] = stable_delays(ctrl, plant, max(60, 4 * plant.nd))
+        out[hyp] = s
+    return out
+
+
+def _cases(job, gains, options) -> list:
+    from reference.loop_analysis import robust_cases
+
+    K, phi, kf = job.filter_constants()
+    return robust_cases(job.dynamic_model(), gains, K, phi, kf, options)
+
+
+def robust_verdict(job, options=None, rho_max: float | None = None) -> dict:
+    """The robust check of the job's own design: worst case, counts, pass (every rho <= rho_max)."""
+    from reference.loop_analysis import PlantSetOptions, worst_case
+
+    cases = _cases(job, job.design().gains, options or PlantSetOptions())
+    w = worst_case(cases)
+    rho_max = job.rho_max if rho_max is None else rho_max
+    return {"cases": [c.as_dict() for c in cases], "worst": w.as_dict(), "worst_text": w.describe(),
+            "unstable": sum(c.rho >= 1.0 for c in cases), "above_rho_max": sum(c.rho > rho_max for c in cases),
+            "rho_max": rho_max, "pass": w.rho <= rho_max}
+
+
+def robust_report(job, rho_max: float | None = None, exclude: dict[int, str] | None = None,
+                  gain_factor: float | None = None) -> dict:
+    """`fswgen design --robust`: the case table, the margins, noise activity and a suggested specification."""
+    from reference.loop_analysis import model_label, noise_gains, robust_search, worst_case
+
+    rho_max = job.rho_max if rho_max is None else rho_max
+    options = robust_options(exclude, gain_factor)
+    gains = job.design().gains
+    verdict = robust_verdict(job, options, rho_max)
+    verdict["plants"] = (f"{model_label(job.dynamic_model())} + Table 2 runs "
+                         f"{', '.join(str(r) for r in options.runs if r not in options.exclude_runs)}"
+                         f", nd {job['model']['nd'] - 1}-{job['model']['nd'] + 1}, filtered/raw"
+                         + (f", plant gain x1/{gain_factor:g} and x{gain_factor:g}" if gain_factor else ""))
+    verdict["excluded"] = [{"run": r, "reason": exclude[r]} for r in sorted(exclude or {})]
+    verdict["gain_factor"] = gain_factor
+    # noise alone: the depth step per sample (linear, the job's plant hypothesis, at the initial depth)
+    pr, st, lim = job["process"], job["static"], job["limits"]
+    sigma = job["plant"]["noise_std_kN"]
+    ng = noise_gains(loop_of(job, gains), _nominal_plant(job, job["plant"]["hypothesis"]))
+    d0 = pr["initial_depth_mm"]
+    step_mm = sigma * ng["du"] / job.process_factor() / (st["gamma"] * d0 ** (st["gamma"] - 1.0))
+    rate = lim["depth_rate_mm_s"] * job["model"]["T_s"]
+    noise = {"noise_std_kN": sigma, "filtered_noise_std_N": 1000.0 * sigma * ng["f"], "depth_step_std_mm": step_mm,
+             "rate_limit_mm_per_sample": rate, "at_depth_mm": d0, "warning": step_mm > rate}
+    found = robust_search(job.dynamic_model(), *job.filter_constants(), rho_max, options)
+    suggested = None
+    if found is not None:
+        sc = _cases(job, found.gains, options)
+        w = worst_case(sc)
+        suggested = {"tau_s": found.spec.tau_s, "wn_rad_s": found.spec.wn_rad_s, "zeta": found.spec.zeta,
+                     "gains": [found.gains.g1, found.gains.g2, found.gains.g3], "worst_rho": found.worst_rho,
+                     "worst": w.as_dict(), "worst_text": w.describe(), "unstable": sum(c.rho >= 1.0 for c in sc),
+                     "margins": _margins(job, found.gains)}
+    return {"robust": verdict, "margins": _margins(job, gains), "noise": noise, "suggested": suggested,
+            "cost": COST_NOTE}
+
+
+def _margin_line(m: dict) -> str:
+    gm = "none" if m["gain_margin"] is None else f"{m['gain_margin']:.2f} ({m['gain_margin_db']:.1f} dB)"
+    n = len(m["gain_crossovers"])
+    first = m["gain_crossovers"][0] if n else None
+    pm = "no gain crossover" if first is None else f"PM {first['phase_margin_deg']:.1f} deg @{first['w_rad_s']:.2f} rad/s"
+    dm = "inf" if m["delay_margin_s"] is None else f"{m['delay_margin_s']:.3g} s ({m['delay_margin_samples']:.3g} samples)"
+    am = "inf" if m["advance_margin_samples"] is None else f"{m['advance_margin_samples']:.3g} samples"
+    from reference.loop_analysis import delays_text
+
+    lo, hi = m["stable_gain_range"]
+    return (f"GM {gm}; {n} gain crossover{'s' if n != 1 else ''}, {pm}; delay margin {dm}; advance margin {am};"
+            f" Ms {m['ms']:.2f}, Mt {m['mt']:.2f}; stable plant delays {delays_text(m['stable_delays'])};"
+            f" stable plant gain {lo:g}-{'inf' if hi is None else format(hi, '.3g')}")
+
+
+def case_table(cases: list[dict], rho_max: float) -> list[str]:
+    """One row per plant, one column per (nd, hypothesis); '!' marks rho >= 1, '+' rho above rho_max."""
+    cols = sorted({(c["nd"], c["hypothesis"] == "raw") for c in cases})
+    rows: dict[str, dict] = {}
+    for c in cases:
+        rows.setdefault(c["plant"], {})[(c["nd"], c["hypothesis"] == "raw")] = c["rho"]
+    width = max(len(p) for p in rows) + 2
+    head = " " * width + "".join(f"nd {nd} {'raw' if raw else 'filt.':6s}" for nd, raw in cols)
+    lines = [head]
+    for plant, vals in rows.items():
+        cells = []
+        for col in cols:
+            r = vals.get(col)
+            mark = " " if r is None or r <= rho_max else ("!" if r >= 1.0 else "+")
+            cells.append(f"{'-' if r is None else format(r, '.4f')}{mark}".ljust(13))
+        lines.append(plant.ljust(width) + "".join(cells).rstrip())
+    return lines
+
+
+def print_robust(rep: dict) -> None:
+    rb, mg, nz, sg = rep["robust"], rep["margins"], rep["noise"], rep["suggested"]
+    n = len(rb["cases"])
+    for e in rb["excluded"]:
+        print(f"excluded       run {e['run']}: {e['reason']}")
+    print(f"robust check   {n} plants ({rb['plants']}): spectral radius of the linear loop"
+          f" ('!' >= 1 unstable, '+' above {rb['rho_max']:g})")
+    for line in case_table(rb["cases"], rb["rho_max"]):
+        print("               " + line)
+    verdict = "ok" if rb["pass"] else "FAIL"
+    print(f"               worst rho {rb['worst']['rho']:.4f} ({rb['worst_text']}); {rb['unstable']} unstable,"
+          f" {rb['above_rho_max']} above {rb['rho_max']:g} -> {verdict}")
+    print(f"margins        filtered: {_margin_line(mg['filtered'])}")
+    print(f"               raw:      {_margin_line(mg['raw'])}")
+    if nz["noise_std_kN"] > 0:
+        cmp = ">" if nz["warning"] else "<="
+        tail = ": WARNING, the rate limit acts on noise alone" if nz["warning"] else ""
+        print(f"noise          {1000 * nz['noise_std_kN']:g} N white: filtered force std {nz['filtered_noise_std_N']:.1f} N;"
+              f" depth step std {nz['depth_step_std_mm']:.3f} mm/sample {cmp} rate limit"
+              f" {nz['rate_limit_mm_per_sample']:.3g}{tail}")
+    if sg is None:
+        print(f"suggested      none: no tau of the search keeps every case at or below {rb['rho_max'] - 0.005:g}")
+    else:
+        g = sg["gains"]
+        mf = sg["margins"]["filtered"]
+        print(f"suggested      tau={sg['tau_s']:g} s, wn={sg['wn_rad_s']:g} rad/s, zeta={sg['zeta']:g}:"
+              f" g=({g[0]:.6f}, {g[1]:.6f}, {g[2]:.6f}), worst rho {sg['worst_rho']:.4f} ({sg['worst_text']}),"
+              f" {sg['unstable']} unstable")
+        print(f"               filtered: {_margin_line(mf)}")
+        print(f"               raw:      {_margin_line(sg['margins']['raw'])}")
+        print('               (in a job: [design] method = "robust")')
+    print(f"cost           {rep['cost']}")
+
+
+def header_lines(job) -> list[str]:
+    """The robust verdict for a weld module's header: worst rho, delay margin and Ms of the nominal loop."""
+    from reference.loop_analysis import margins
+
+    v = robust_verdict(job)
+    nd = job["model"]["nd"]
+    lines = [f"Robust check (fswgen design --robust; {len(v['cases'])} plants: the model and Table 2 runs 1-10,",
+             f"  nd {nd - 1}-{nd + 1}, filtered/raw): worst rho {v['worst']['rho']:.4f} ({v['worst_text']});",
+             f"  {v['unstable']} unstable, {v['above_rho_max']} above {v['rho_max']:g}: {'ok' if v['pass'] else 'FAIL'}"]
+    for hyp in ("filtered", "raw"):
+        m = margins(loop_of(job, job.design().gains), _nominal_plant(job, hyp))
+        dm = m.delay_margin_s
+        lines.append(f"Nominal loop, {hyp}: delay margin {dm:.3g} s ({dm / job['model']['T_s']:.3g} samples), Ms {m.ms:.2f}")
+    return lines

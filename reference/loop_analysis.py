@@ -52,12 +52,14 @@ def _z(n: int) -> np.ndarray:
 def _mul(*ps) -> np.ndarray:
     out = np.array([1.0])
     for p in ps:
-        out = np.polymul(out, np.asarray(p, dtype=float))
+        out = np.convolve(out, np.asarray(p, dtype=float))
     return out
 
 
 def _add(p, q) -> np.ndarray:
-    return np.polyadd(np.asarray(p, dtype=float), np.asarray(q, dtype=float))
+    p, q = np.asarray(p, dtype=float), np.asarray(q, dtype=float)
+    n = max(len(p), len(q))
+    return np.concatenate((np.zeros(n - len(p)), p)) + np.concatenate((np.zeros(n - len(q)), q))
 
 
 @dataclass(frozen=True)
@@ -203,15 +205,17 @@ def filter_constants(R_kN2: float, q_ratio: float, lambda_per_s: float, T_s: flo
 
 def impulse_response(num, den, n: int) -> np.ndarray:
     """First n samples of the causal impulse response of num/den (descending powers)."""
-    from scipy.signal import lfilter
-
     num, den = np.trim_zeros(np.asarray(num, float), "f"), np.trim_zeros(np.asarray(den, float), "f")
     lag = len(den) - len(num)
     if lag < 0:
         raise ValueError("num/den is not causal")
-    x = np.zeros(n)
-    x[0] = 1.0
-    return lfilter(np.concatenate((np.zeros(lag), num)), den, x)
+    b = np.concatenate((np.zeros(lag), num)) / den[0]
+    a = den[1:] / den[0]  # y(k) = b(k) - sum_i a(i) y(k - 1 - i) for a unit impulse at k = 0
+    y = np.zeros(n + len(a))
+    for k in range(n):
+        past = y[k: k + len(a)][::-1]  # y(k-1), ..., y(k-len(a)) (zeros before k = 0)
+        y[k + len(a)] = (b[k] if k < len(b) else 0.0) - float(np.dot(a, past))
+    return y[len(a):]
 
 
 # --------------------------------------------------------------------------- margins
@@ -276,13 +280,20 @@ class Margins:
 
 
 def _refine(f, a: float, b: float) -> float:
-    from scipy.optimize import brentq
-
-    return float(brentq(f, a, b, xtol=1e-12, rtol=1e-12))
+    """The sign change of f in [a, b] by bisection to 1e-12 rad/s (no scipy import: generate stays quick)."""
+    fa = f(a)
+    while b - a > 1e-12 * max(1.0, abs(b)):
+        m = 0.5 * (a + b)
+        fm = f(m)
+        if (fm < 0) == (fa < 0):
+            a, fa = m, fm
+        else:
+            b = m
+    return 0.5 * (a + b)
 
 
 def margins(ctrl, plant: LoopPlant, points: int = 20001) -> Margins:
-    """Every gain and phase crossover of L on (0, pi/T], refined by Brent's method, and Ms, Mt.
+    """Every gain and phase crossover of L on (0, pi/T], refined by bisection, and Ms, Mt.
 
     No crossover is taken at w = 0: the SPC's integrator (z = 1) makes |L| infinite there (python-control's
     default method reports a spurious gain margin at w = 0 on this loop; see tests/test_loop_analysis.py).
@@ -290,8 +301,16 @@ def margins(ctrl, plant: LoopPlant, points: int = 20001) -> Margins:
     T = ctrl.T_s
     wN = math.pi / T
     w = np.linspace(wN / points, wN, points)
-    L = loop_frequency_response(ctrl, plant, w)
-    Lf = lambda x: complex(loop_frequency_response(ctrl, plant, np.array([x]))[0])  # noqa: E731
+    Nc, Dc, _ = ctrl.polynomials()
+    Np, Dp = plant.polynomials(ctrl.kalman_gain, ctrl.kalman_phi)
+    num, den = _mul(Nc, Np), _mul(Dc, Dp)
+
+    def Lf(x: float) -> complex:
+        z = complex(math.cos(x * T), math.sin(x * T))
+        return complex(np.polyval(num, z) / np.polyval(den, z))
+
+    z = np.exp(1j * w * T)
+    L = np.polyval(num, z) / np.polyval(den, z)
     mag = np.abs(L) - 1.0
     gcs = []
     for i in np.nonzero(np.signbit(mag[:-1]) != np.signbit(mag[1:]))[0]:

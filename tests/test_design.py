@@ -115,3 +115,120 @@ def test_models_the_law_cannot_use_are_refused():
         design(DynamicModel(-0.8, 0.05, 0.01, 0.02, 5), PAPER_GAIN_SPEC.poles(0.1))
     with pytest.raises(DesignError, match="stable"):
         design(DynamicModel(-2.1, 1.2, 0.01, 0.0, 5), PAPER_GAIN_SPEC.poles(0.1))
+
+
+# ------------------------------------------------------------------ [design] method = "robust" (issue 10)
+import tomllib  # noqa: E402
+from dataclasses import replace  # noqa: E402
+
+from generator import config  # noqa: E402
+from generator.job import JOBS_DIR, JobError, load_job, validate  # noqa: E402
+
+
+def _raw(name):
+    return tomllib.loads((JOBS_DIR / f"{name}.toml").read_text())
+
+
+def test_robust_jobs_get_the_review_gains_and_paper_jobs_keep_theirs():
+    for paper_job, robust_job in (("fig7_constant", "fig7_robust"), ("fig8_steps", "fig8_robust"), ("fig9_sine", "fig9_robust")):
+        g = load_job(paper_job).design().gains
+        assert (sig(g.g1, 2), sig(g.g2, 4), sig(g.g3, 3)) == (paper.GAINS["g1"], paper.GAINS["g2"], paper.GAINS["g3"])
+        r = load_job(robust_job).design().gains
+        # issue 10's table: tau 1.5 s, wn 8 rad/s, zeta 1.0
+        assert (round(r.g1, 6), round(r.g2, 6), round(r.g3, 6)) == (-0.013435, -0.147297, 0.141176)
+        assert load_job(robust_job).pole_spec() == PoleSpec(1.5, 8.0, 1.0)
+
+
+def test_robust_job_differs_from_its_paper_job_only_in_the_design():
+    for paper_job, robust_job in (("fig7_constant", "fig7_robust"), ("fig8_steps", "fig8_robust"), ("fig9_sine", "fig9_robust")):
+        a, b = _raw(paper_job), _raw(robust_job)
+        assert b.pop("design") == {"method": "robust"}
+        for s in (a, b):
+            s["job"] = {k: v for k, v in s["job"].items() if k == "target"}
+        assert a == b
+
+
+def test_robust_method_refuses_explicit_poles_and_impossible_bounds():
+    raw = _raw("fig7_robust")
+    raw["design"]["poles"] = [[0.9, 0.0], [0.5, 0.0], [0.5, 0.0]]
+    with pytest.raises(JobError, match=r"design\.poles: not used with design\.method = \"robust\""):
+        validate(raw, "x.toml")
+    raw = _raw("fig7_robust")
+    raw["design"]["rho_max"] = 0.9  # below the minimax 0.9497 of the review: no design can meet it
+    with pytest.raises(JobError, match=r"x\.toml: design: no specification of the robust search"):
+        validate(raw, "x.toml")
+    raw["design"]["rho_max"] = 1.2
+    with pytest.raises(JobError, match=r"design\.rho_max: must be < 1"):
+        validate(raw, "x.toml")
+
+
+def test_robust_method_without_run1_is_faster():
+    # rho_max is the only robust key; a looser bound lets the search take a faster tau
+    raw = _raw("fig7_robust")
+    raw["design"]["rho_max"] = 0.99
+    spec = validate(raw, "x.toml").pole_spec()
+    assert spec.tau_s < 1.5 and spec.zeta == 1.0
+
+
+def test_every_weld_module_states_the_robust_verdict():
+    from generator.render import render
+
+    for name, worst, verdict in (("fig7_constant", "1.2421 (run 5, nd 4, filtered)", "26 unstable, 37 above 0.97: FAIL"),
+                                 ("fig9_robust", "0.9604 (run 1, nd 6, raw)", "0 unstable, 0 above 0.97: ok")):
+        text = render(load_job(name))
+        head = text[: text.index("CONST num")]
+        assert f"worst rho {worst}" in head and verdict in head
+        assert "Nominal loop, filtered: delay margin" in head and "Ms " in head
+    assert "Nominal loop, filtered: delay margin 1.94 s (19.4 samples), Ms 1.49" in render(load_job("fig8_robust"))
+    assert "Desired poles: tau 1.5 s, wn 8 rad/s, zeta 1" in render(load_job("fig8_robust"))
+
+
+def test_robust_module_byte_identical_across_processes():
+    import subprocess
+    import sys
+
+    code = ("from generator.job import load_job; from generator.render import render; import hashlib;"
+            "print(hashlib.sha256(render(load_job('fig9_robust')).encode()).hexdigest())")
+    outs = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+            for _ in range(2)}
+    assert len(outs) == 1
+
+
+# ------------------------------------------------------------------ what robustness costs (issue 10's table)
+def _sim(job, seed, preview=0, **plant):
+    from reference.simulate import closed_loop, trace_metrics
+
+    ctrl = config.controller(job, preview_samples=preview)
+    pl = config.plant(job, seed=seed)
+    if plant:
+        pl = type(pl)(pl.model, pl.static, pl.v_mm_s, pl.spindle_krpm, replace(pl.config, **plant), seed=seed)
+    tr = closed_loop(ctrl, pl, config.samples(job))
+    return tr, trace_metrics(tr, ctrl.params)
+
+
+def test_fig9_mae_with_preview_5_over_seeds_0_to_9():
+    # issue 10: 0.065 kN (paper) vs 0.054 kN (robust), filtered force, seeds 0-9
+    for name, mae in (("fig9_sine", 0.065), ("fig9_robust", 0.054)):
+        job = load_job(name)
+        got = np.mean([_sim(job, s, preview=5)[1]["mae_kN"] for s in range(10)])
+        assert got == pytest.approx(mae, abs=0.001)
+
+
+def test_fig8_settling_noise_free_steps_held_15_s():
+    # issue 10: settling 4.1 s vs 6.1 s (2 % band, from each step, noise-free, fig8's gain 1.1, each step held 15 s)
+    from reference.controller import Controller
+    from reference.metrics import step_metrics
+    from reference.plant import Plant
+    from reference.references import make_reference
+    from reference.simulate import closed_loop
+
+    for name, lo, hi in (("fig8_steps", 4.0, 4.3), ("fig8_robust", 6.0, 6.2)):
+        job = load_job(name)
+        levels = job["reference"]["levels_kN"]
+        ref = make_reference({"kind": "steps", "levels_kN": levels, "durations_s": [15.0] * len(levels)}, 0.1)
+        pl = config.plant(job)
+        plant = Plant(pl.model, pl.static, pl.v_mm_s, pl.spindle_krpm,
+                      replace(pl.config, noise_std_kN=0.0, ripple_amplitude_kN=0.0))
+        tr = closed_loop(Controller(config.controller_params(job), ref), plant, int(15.0 * len(levels) / 0.1))
+        settle = [s["settling_time_s"] for s in step_metrics(tr["r_kN"], tr["F_hat_kN"], 0.1)]
+        assert len(settle) == len(levels) - 1 and all(lo <= t <= hi for t in settle), settle

@@ -368,7 +368,7 @@ def test_cli_generate_check_passes_on_the_committed_modules():
     r = subprocess.run([sys.executable, "-m", "generator.cli", "generate", "--check"], capture_output=True,
                        text=True, cwd=REPO_ROOT)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert "13 module(s)" in r.stdout
+    assert "16 module(s)" in r.stdout
 
 
 def test_cli_bad_job_exit_2_one_line(tmp_path):

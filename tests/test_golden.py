@@ -17,9 +17,10 @@ from generator.render import render
 JOBS = shipped_jobs()
 
 
-def test_shipped_jobs_are_the_three_welds_and_ten_step_tests():
+def test_shipped_jobs_are_the_three_welds_their_robust_counterparts_and_ten_step_tests():
     stems = sorted(p.stem for p in JOBS)
-    assert [s for s in stems if s.startswith("fig")] == ["fig7_constant", "fig8_steps", "fig9_sine"]
+    assert [s for s in stems if s.startswith("fig")] == ["fig7_constant", "fig7_robust", "fig8_robust", "fig8_steps",
+                                                         "fig9_robust", "fig9_sine"]
     assert sorted(s for s in stems if s.startswith("steptest_")) == sorted(f"steptest_run{r}" for r in range(1, 11))
 
 
@@ -48,7 +49,7 @@ def _rapidchecker(paths, cwd):
 
 def test_rapidchecker_accepts_every_module(tmp_path):
     mods = sorted(DEFAULT_OUT.glob("*.mod"))
-    assert len(mods) == 13
+    assert len(mods) == 16  # 3 paper welds, their 3 robust counterparts, 10 step tests
     r = _rapidchecker(mods, tmp_path)  # cwd without a rapidchecker.toml: its default configuration
     assert r.returncode == 0, r.stdout + r.stderr
     assert "No RAPID format errors found" in r.stdout

@@ -33,3 +33,11 @@ def test_robustness_plot_cli(tmp_path):
     out = tmp_path / "d.png"
     assert main(["robustness", "--plot", str(out)]) == 0
     assert out.exists()
+
+
+def test_robust_plot_cli_deterministic(tmp_path):
+    a, b = tmp_path / "a.png", tmp_path / "b.png"
+    assert main(["design", "fig7_constant", "--robust", "--plot", str(a)]) == 1  # the paper's design fails the check
+    assert main(["design", "fig7_constant", "--robust", "--plot", str(b)]) == 1
+    assert a.read_bytes() == b.read_bytes() and a.read_bytes()[:4] == b"\x89PNG"
+    assert not list(tmp_path.glob(".*.tmp"))

@@ -74,7 +74,92 @@ def test_linear_loop_with_delay_error(nd_plant, hypothesis, grows):
 def test_markdown_table(rep):
     md = table_markdown(rep)
     assert md.count("\n") == 2 + 33 - 1
-    assert "| eq. 16 | 2.18, 1810 | 5 | yes / yes |" in md
+    assert "| eq. 16 | 2.18, 1810 | 5 | yes / yes | 0.895 / 0.946 |" in md
+
+
+def test_linear_unstable_set_is_the_nonlinear_one(rep):
+    # issue 10: the cases whose exact linear loop has rho >= 1 are exactly the ones the nonlinear closed loop
+    # (limits, anti-windup, filter start-up) does not settle in: 26 for the paper's gains
+    lin = {(c["plant"], c["nd_plant"], c["hypothesis"]) for c in rep["cases"] if c["linear_rho"] >= 1.0}
+    nonlin = {(c["plant"], c["nd_plant"], c["hypothesis"]) for c in rep["cases"] if not c["stable"]}
+    assert lin == nonlin and len(lin) == 26 == rep["linear_unstable"]
+
+
+def test_robust_job_settles_on_every_case():
+    rep = robustness("fig7_robust")
+    assert rep["unstable"] == 0 and rep["linear_unstable"] == 0
+    assert round(rep["linear_worst_rho"], 4) == 0.9604  # issue 10: run 1, nd 6, raw
+    # the review's C.4: max overshoot 19 %, max noise std 54 N (both run 1, nd 6, raw)
+    assert max(c["overshoot_pct"] for c in rep["cases"]) == pytest.approx(19, abs=1.5)
+    assert max(c["noise_std_N"] for c in rep["cases"]) == pytest.approx(54, abs=3)
+
+
+# ------------------------------------------------------------------ fswgen design --robust
+def _design(capsys, *args):
+    rc = main(["design", *args])
+    out = capsys.readouterr()
+    return rc, out.out, out.err
+
+
+def test_design_robust_paper_job_fails_and_names_the_worst_case(capsys):
+    rc, out, _ = _design(capsys, "fig7_constant", "--robust")
+    assert rc == 1
+    assert "worst rho 1.2421 (run 5, nd 4, filtered); 26 unstable, 37 above 0.97 -> FAIL" in out
+    assert "depth step std 0.066 mm/sample > rate limit 0.05: WARNING" in out
+    assert "suggested      tau=1.5 s, wn=8 rad/s, zeta=1: g=(-0.013435, -0.147297, 0.141176), worst rho 0.9604" in out
+    assert "stable plant delays 5, 11" in out
+
+
+def test_design_robust_json_keys(capsys):
+    rc, out, _ = _design(capsys, "fig7_constant", "--robust", "--json")
+    d = json.loads(out)
+    assert rc == 1
+    assert len(d["robust"]["cases"]) == 66 and set(d["robust"]["cases"][0]) == {"plant", "nd", "hypothesis", "rho"}
+    assert d["robust"]["worst"] == {"plant": "run 5", "nd": 4, "hypothesis": "filtered", "rho": pytest.approx(1.2421, abs=5e-5)}
+    assert d["robust"]["unstable"] == 26 and d["robust"]["rho_max"] == 0.97
+    for hyp in ("filtered", "raw"):
+        assert {"gain_margin", "phase_margin_deg", "delay_margin_s", "delay_margin_samples", "ms"} <= set(d["margins"][hyp])
+    sg = d["suggested"]
+    assert (sg["tau_s"], sg["wn_rad_s"], sg["zeta"]) == (1.5, 8.0, 1.0) and len(sg["gains"]) == 3
+    assert sg["worst_rho"] == pytest.approx(0.9604, abs=5e-5)
+    assert d["margins"]["filtered"]["delay_margin_samples"] == pytest.approx(0.78, abs=0.005)
+
+
+def test_design_robust_shipped_robust_job_passes(capsys):
+    rc, out, _ = _design(capsys, "fig7_robust", "--robust")
+    assert rc == 0 and "0 unstable, 0 above 0.97 -> ok" in out and "WARNING" not in out
+    assert "desired        tau=1.5 s, wn=8 rad/s, zeta=1 (robust search)" in out
+
+
+def test_design_robust_options(capsys):
+    rc, out, _ = _design(capsys, "fig7_robust", "--robust", "--json", "--exclude", "run1=b1 < 0 against run 5 at the same v, w",
+                         "--gain-factor", "1.5", "--rho-max", "0.985")
+    d = json.loads(out)
+    assert rc == 0 and len(d["robust"]["cases"]) == 10 * 3 * 3 * 2
+    assert d["robust"]["excluded"] == [{"run": 1, "reason": "b1 < 0 against run 5 at the same v, w"}]
+    assert not any(c["plant"].startswith("run 1 ") or c["plant"] == "run 1" for c in d["robust"]["cases"])
+    rc, out, _ = _design(capsys, "fig7_robust", "--robust", "--exclude", "1=outlier")
+    assert rc == 0 and "excluded       run 1: outlier" in out
+    # with the plant gains x1/1.5 and x1.5 the robust design stays stable, worst 0.980 (the review): above 0.97
+    rc, out, _ = _design(capsys, "fig7_robust", "--robust", "--gain-factor", "1.5")
+    assert rc == 1 and "0 unstable" in out
+
+
+@pytest.mark.parametrize("args, msg", [
+    (["--robust", "--rho-max", "1.5"], "--rho-max: must be in [0.5, 1), got 1.5"),
+    (["--rho-max", "0.9"], "--rho-max: only with --robust"),
+    (["--robust", "--exclude", "run11=x"], "--exclude: expected RUN=REASON"),
+    (["--robust", "--exclude", "run1"], "--exclude: expected RUN=REASON"),
+    (["--robust", "--gain-factor", "0.5"], "--gain-factor: must be in (1, 4]"),
+])
+def test_design_robust_bad_options_exit_2(capsys, args, msg):
+    rc, out, err = _design(capsys, "fig7_constant", *args)
+    assert rc == 2 and err.count("\n") == 1 and msg in err and out == ""
+
+
+def test_design_refuses_steptest_job(capsys):
+    rc, _, err = _design(capsys, "steptest_run1", "--robust")
+    assert rc == 2 and "job.kind" in err
 
 
 def test_cli_json_fast(capsys):
