@@ -10,6 +10,11 @@ MODULE FswFig7
   ! Constant 3.7 kN reference, v 2.18 mm/s, 1810 rpm (paper Fig. 7)
   !
   ! Process: v 2.18 mm/s, spindle 1810 rpm
+  ! Robust check (fswgen design --robust; 66 plants: the model and Table 2 runs 1-10,
+  !   nd 4-6, filtered/raw): worst rho 1.2421 (run 5, nd 4, filtered);
+  !   26 unstable, 37 above 0.97: FAIL
+  ! Nominal loop, filtered: delay margin 0.0782 s (0.782 samples), Ms 1.86
+  ! Nominal loop, raw: delay margin 0.598 s (5.98 samples), Ms 2.02
   ! Model (eq. 16): a1 -0.8476, a2 0.0477, b1 0.0122, b2 0, nd 5, T 0.1 s
   ! Static model (eq. 6): C 0.0618, alpha 0.185, beta -0.374, gamma 2.65; v^alpha w^beta 0.925215
   ! Desired poles: tau 0.9 s, wn 20 rad/s, zeta 0.9
