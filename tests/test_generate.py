@@ -231,9 +231,10 @@ def test_one_value_change_is_a_small_readable_diff():
     b = render(job_from("fig7_constant", lambda r: r.setdefault("design", {}).update(zeta=0.8))).splitlines()
     changed = [ln for ln in difflib.unified_diff(a, b, lineterm="", n=0)
                if ln[:1] in "+-" and not ln.startswith(("+++", "---"))]
-    assert 6 <= len(changed) <= 20, changed
+    assert 6 <= len(changed) <= 30, changed
     allowed = ("Job hash", "# hash=", "Desired poles", "Closed-loop poles", "Gains (eq. 23)",
-               "CONST num G1 ", "CONST num G2 ", "CONST num G3 ")
+               "CONST num G1 ", "CONST num G2 ", "CONST num G3 ",
+               "worst rho", " unstable, ", "Nominal loop")  # the robust verdict follows the gains
     for ln in changed:
         assert any(key in ln for key in allowed), ln
 
