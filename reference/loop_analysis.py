@@ -332,7 +332,7 @@ def margins(ctrl, plant: LoopPlant, points: int = 20001) -> Margins:
         pcs.append((wN, 1.0 / abs(lN)))
     ups = [k for _, k in pcs if k > 1.0]
     downs = [k for _, k in pcs if k < 1.0]
-    S = 1.0 / np.abs(1.0 + L)
+    S = 1.0 / np.abs(1.0 + L)  # Ms on the same grid as sensitivity_peak
     Tc = np.abs(L) * S
     i = int(np.argmax(S))
     return Margins(tuple(gcs), tuple(pcs), min(ups) if ups else None, max(downs) if downs else None,
@@ -533,3 +533,9 @@ def _search(model, kalman_gain, kalman_phi, filter_gain, rho_max, options):
             spec = PoleSpec(tau, grid[i], SEARCH_ZETA)
             return Suggestion(spec, design(model, spec.poles(model.T_s)).gains, at(i))
     return None
+
+
+def sensitivity_peak(ctrl, plant: LoopPlant, points: int = 4000) -> float:
+    """Ms = max |1 / (1 + L)| on a grid of (0, pi/T] (margins() refines nothing for it either)."""
+    w = np.linspace(math.pi / ctrl.T_s / points, math.pi / ctrl.T_s, points)
+    return float(np.max(1.0 / np.abs(1.0 + loop_frequency_response(ctrl, plant, w))))

@@ -27,11 +27,12 @@ from reference.controller import LOG_COLUMNS
 FIG7_MOD = REPO_ROOT / "rapid_out" / "fig7_constant.mod"
 FIG7_JOB = REPO_ROOT / "generator" / "jobs" / "fig7_constant.toml"
 MODULES = default_modules()
-WELDS = ("fig7_constant", "fig8_steps", "fig9_sine")
+WELDS = ("fig7_constant", "fig8_steps", "fig9_sine", "fig7_robust", "fig8_robust", "fig9_robust")
 
 # Samples of each weld: floor(path length / v / T) for the 200 mm path, T = 0.1 s:
 # fig7 and fig9 at 2.18 mm/s: 917.4 -> 917; fig8 at 2.6 mm/s: 769.2 -> 769.
 WELD_SAMPLES = {"fig7_constant": 917, "fig8_steps": 769, "fig9_sine": 917}
+WELD_SAMPLES.update({"fig7_robust": 917, "fig8_robust": 769, "fig9_robust": 917})  # the same welds, robust gains
 
 
 def fswgen(*args, cwd=REPO_ROOT):
