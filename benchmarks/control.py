@@ -20,6 +20,9 @@ all starting from the same state at the end of the dwell):
 * no SPC     the paper's law with the Smith predictor-corrector removed (e1 = 0, eq. 26
              dropped): e(k) = r(k) - f(k); the implementation below reproduces the paper row
              bit for bit when e1 is kept (checked on every run, reported as `consistency`);
+* robust     the same controller with the gains of the job's robust counterpart
+             (generator/jobs/<fig>_robust.toml, [design] method = "robust": tau 1.5 s, wn 8 rad/s,
+             zeta 1); robust + preview: with design.preview_samples = nd;
 * PI (IAE)   u(k) = u(k-1) + Kp [e(k) - e(k-1)] + Ki e(k), e = r - f, u = d^gamma, velocity
              form (so back-calculating u after a limit is the anti-windup). Gains normalised
              by the DC gain G0 = v^alpha w^beta (b1 + b2) / (1 + a1 + a2) of u -> f:
@@ -27,10 +30,17 @@ all starting from the same state at the end of the dwell):
              (kp, ki) minimise the mean absolute error of f on the job's nominal noise-free
              plant (its [plant] with noise_std_kN = 0 and ripple_amplitude_kN = 0, offset and
              gain_scale kept); a 15 x 15 grid (kp 0..2, ki 0.005..0.6 log-spaced), then
-             Nelder-Mead from the best grid point;
+             Nelder-Mead from the best grid point; under a constraint: the linear loop on the
+             job's nominal plant must be stable with Ms = max |1/(1 + L)| <= 2 (PI_MS_MAX), so
+             the tuning cannot buy tracking with a loop on its stability boundary;
 * PI (var)   the same PI with (kp, ki) minimising the mean squared error of f on the job's
              noisy plant, averaged over training seeds 1000-1003 (never an evaluation seed),
-             same grid + Nelder-Mead.
+             same grid + Nelder-Mead, same constraint.
+
+Every row also gets the spectral radius of its exact linear loop on the job's plant (eq. 16 with
+the job's gain_scale, nd and hypothesis; reference/loop_analysis.py). A controller with rho >= 1
+is linearly unstable: its figures are those of a limit cycle the rate limit holds, so it is
+printed apart, as no competitor.
 
 Minimum-variance bound (derivation in benchmarks/README.md): the depth command u(k) acts on the
 force from sample k + d on, d = nd + 1 (u(k) -> applied at k + nd -> m(k + nd + 1)), so the
@@ -71,6 +81,8 @@ from reference.plant import Plant  # noqa: E402
 from reference.simulate import closed_loop, trace_metrics  # noqa: E402
 
 JOBS = ("fig7_constant", "fig8_steps", "fig9_sine")
+ROBUST_JOBS = {"fig7_constant": "fig7_robust", "fig8_steps": "fig8_robust", "fig9_sine": "fig9_robust"}
+PI_MS_MAX = 2.0
 TRAIN_SEEDS = (1000, 1001, 1002, 1003)
 GRID_KP = np.linspace(0.0, 2.0, 15)
 GRID_KI = np.geomspace(0.005, 0.6, 15)
@@ -183,6 +195,39 @@ class PI(_Loop):
         return self._sample(k, k * self.c["T_S"], y, f, r, 0.0, e, u, d, limited)
 
 
+# --------------------------------------------------------------------------- linear loops
+def _loop_plant(job):
+    """The job's plant as the linear loop sees it (its gain_scale, nd and hypothesis)."""
+    from reference.loop_analysis import LoopPlant
+
+    m = job.dynamic_model()
+    return LoopPlant(m.a1, m.a2, m.b1, m.b2, m.nd, job["plant"]["hypothesis"], job["plant"]["gain_scale"],
+                     job.filter_constants()[2])
+
+
+def linear_loop(job, name: str, gains=None):
+    """The row's controller as reference.loop_analysis sees it (preview does not change the loop)."""
+    from generator.robustness import loop_of
+    from reference.loop_analysis import pi_controller
+
+    if name in ("paper", "preview", "no SPC"):
+        ctrl = loop_of(job, job.design().gains)
+        return replace(ctrl, use_spc=name != "no SPC")
+    if name in ("robust", "robust + preview"):
+        return loop_of(job, load_job(ROBUST_JOBS[job["job"]["name"]]).design().gains)
+    K, phi, _ = job.filter_constants()
+    dc = job.dynamic_model().dc_gain()  # u here is v^alpha w^beta d^gamma: Kp = kp / G0 becomes kp / dc
+    return pi_controller(gains[0] / dc, gains[1] / dc, K, phi, job["model"]["T_s"])
+
+
+def linear_figures(job, name: str, gains=None) -> dict:
+    from reference.loop_analysis import sensitivity_peak, spectral_radius
+
+    ctrl, plant = linear_loop(job, name, gains), _loop_plant(job)
+    rho = spectral_radius(ctrl, plant)
+    return {"rho": rho, "ms": sensitivity_peak(ctrl, plant) if rho < 1.0 else None, "stable": rho < 1.0}
+
+
 # --------------------------------------------------------------------------- runs
 def _plant(job, seed: int, noise_free: bool = False) -> Plant:
     cfg = config.plant_config(job)
@@ -208,6 +253,9 @@ def _make(job, name: str, gains=None):
         return PaperLaw(params, ref, use_spc=False)
     if name == "paper (copy)":
         return PaperLaw(params, ref, use_spc=True)
+    if name in ("robust", "robust + preview"):
+        rj = load_job(ROBUST_JOBS[job["job"]["name"]])
+        return config.controller(rj, preview_samples=params.nd if name == "robust + preview" else None)
     return PI(params, ref, *gains)
 
 
@@ -219,6 +267,10 @@ def tune_pi(jobs, objective: str):
         kp, ki = float(x[0]), float(x[1])
         if kp < 0.0 or ki <= 0.0:
             return 1e9
+        for job in jobs:  # the constraint: stable, Ms <= PI_MS_MAX on the job's nominal plant
+            lin = linear_figures(job, "PI", (kp, ki))
+            if not lin["stable"] or lin["ms"] > PI_MS_MAX:
+                return 1e9
         total = 0.0
         for job in jobs:
             if objective == "iae":
@@ -240,8 +292,10 @@ def tune_pi(jobs, objective: str):
         kp, ki, jbest = kp0, ki0, j0
     else:
         jbest = float(res.fun)
+    lin = linear_figures(jobs[0], "PI", (kp, ki))
     return {"kp": kp, "ki": ki, "objective": objective, "cost": jbest, "grid_best": [kp0, ki0, j0],
-            "evaluations": len(grid) + int(res.nfev), "seconds": time.perf_counter() - t0}
+            "evaluations": len(grid) + int(res.nfev), "seconds": time.perf_counter() - t0,
+            "rho": lin["rho"], "ms": lin["ms"], "constraint": f"stable, Ms <= {PI_MS_MAX:g}"}
 
 
 # --------------------------------------------------------------------------- the bound
@@ -328,7 +382,7 @@ def main(argv=None) -> int:
     jobs = [load_job(name) for name in JOBS]
     tuning = {job["job"]["name"]: {"PI (IAE)": tune_pi([job], "iae"), "PI (var)": tune_pi([job], "var")}
               for job in jobs}
-    names = ["paper", "preview", "no SPC", "PI (IAE)", "PI (var)"]
+    names = ["paper", "preview", "robust", "robust + preview", "PI (IAE)", "PI (var)", "no SPC"]
     result = {"machine": machine(), "tuning": tuning, "jobs": {}}
     consistency = 0.0
     for job in jobs:
@@ -338,13 +392,15 @@ def main(argv=None) -> int:
             tj = tuning[job["job"]["name"]]
             gains = (tj[name]["kp"], tj[name]["ki"]) if name in tj else None
             acc = {"filtered": {"std_N": 0.0, "mae_kN": 0.0}, "measured": {"std_N": 0.0, "mae_kN": 0.0},
-                   "at_limit_fraction": 0.0}
+                   "at_limit_fraction": 0.0, "limited_fraction": 0.0, "linear": linear_figures(job, name, gains)}
             for s in seeds:
                 trace, m = _run(job, _make(job, name, gains), s)
                 for sig, src in (("filtered", m), ("measured", m["measured"])):
                     acc[sig]["std_N"] += src["std_N"] / len(seeds)
                     acc[sig]["mae_kN"] += src["mae_kN"] / len(seeds)
                 acc["at_limit_fraction"] += m["at_limit_fraction"] / len(seeds)
+                # a limit acted (rate or depth): the loop ran nonlinear on that sample
+                acc["limited_fraction"] += float(np.mean(trace["limited"])) / len(seeds)
                 if name == "paper":
                     copy, _ = _run(job, _make(job, "paper (copy)"), s)
                     for col in ("F_hat_kN", "d_cmd_mm", "u"):
@@ -362,28 +418,37 @@ def main(argv=None) -> int:
     for line in machine_lines(result["machine"]):
         print(line)
     print("PI tuning (Kp = kp/G0, Ki = ki/G0 per sample; IAE: MAE(f) on the noise-free plant; "
-          f"var: mean RMS(f)^2 on the noisy plant, seeds {TRAIN_SEEDS[0]}-{TRAIN_SEEDS[-1]})")
+          f"var: mean RMS(f)^2 on the noisy plant, seeds {TRAIN_SEEDS[0]}-{TRAIN_SEEDS[-1]}; "
+          f"constraint: stable, Ms <= {PI_MS_MAX:g} on the job's nominal plant)")
     for jname, tj in tuning.items():
         for name, t in tj.items():
             unit = "kN" if t["objective"] == "iae" else "kN^2"
             print(f"  {jname:14s} {name:9s} kp = {t['kp']:.4f}, ki = {t['ki']:.4f}; cost {t['cost']:.5g} {unit}"
-                  f" (grid best {t['grid_best'][0]:.3f}, {t['grid_best'][1]:.4f}); {t['evaluations']} runs,"
-                  f" {t['seconds']:.1f} s")
+                  f" (grid best {t['grid_best'][0]:.3f}, {t['grid_best'][1]:.4f}); rho {t['rho']:.4f}, Ms {t['ms']:.2f};"
+                  f" {t['evaluations']} runs, {t['seconds']:.1f} s")
     print(f"no SPC law reproduces the paper row with e1 kept: max |diff| {consistency:.3g}")
-    hdr = f"{'job':14s} {'controller':12s} {'filtered std':>13s} {'MAE':>9s} {'measured std':>13s} {'MAE':>9s} {'at limit':>9s}"
+    hdr = (f"{'job':14s} {'controller':17s} {'filtered std':>13s} {'MAE':>9s} {'measured std':>13s} {'MAE':>9s}"
+           f" {'at limit':>9s} {'limited':>8s} {'rho':>7s} {'Ms':>6s}")
     print()
     print(hdr)
     print("-" * len(hdr))
     for jname, jr in result["jobs"].items():
         seeds = jr["seeds"]
         label = f"{jname}"
-        for name, row in jr["controllers"].items():
-            print(f"{label:14s} {name:12s} {row['filtered']['std_N']:10.1f} N {row['filtered']['mae_kN']:6.4f} kN"
-                  f" {row['measured']['std_N']:10.1f} N {row['measured']['mae_kN']:6.4f} kN {100 * row['at_limit_fraction']:8.1f}%")
-            label = f"  seed {seeds[0]}" if len(seeds) == 1 else f"  seeds 0-{seeds[-1]}"
-            label = label if name == "paper" else ""
+        rows = list(jr["controllers"].items())
+        stable = [(n, r) for n, r in rows if r["linear"]["stable"]]
+        unstable = [(n, r) for n, r in rows if not r["linear"]["stable"]]
+        for i, (name, row) in enumerate(stable + unstable):
+            lin = row["linear"]
+            if unstable and name == unstable[0][0]:
+                print(f"{'':14s} linearly unstable (rho >= 1), no competitor: its figures are a limit cycle the rate limit holds")
+            ms = "-" if lin["ms"] is None else f"{lin['ms']:.2f}"
+            print(f"{label:14s} {name:17s} {row['filtered']['std_N']:10.1f} N {row['filtered']['mae_kN']:6.4f} kN"
+                  f" {row['measured']['std_N']:10.1f} N {row['measured']['mae_kN']:6.4f} kN {100 * row['at_limit_fraction']:8.1f}%"
+                  f" {100 * row['limited_fraction']:7.1f}% {lin['rho']:7.4f} {ms:>6s}{'' if lin['stable'] else '  UNSTABLE'}")
+            label = (f"  seed {seeds[0]}" if len(seeds) == 1 else f"  seeds 0-{seeds[-1]}") if i == 0 else ""
         b = jr["bound"]
-        print(f"{'':14s} {'MV bound':12s} {b['filtered']['std_N']:10.1f} N {b['filtered']['mae_kN']:6.4f} kN"
+        print(f"{'':14s} {'MV bound':17s} {b['filtered']['std_N']:10.1f} N {b['filtered']['mae_kN']:6.4f} kN"
               f" {b['measured']['std_N']:10.1f} N {b['measured']['mae_kN']:6.4f} kN")
     b = result["jobs"][JOBS[0]]["bound"]
     print()
