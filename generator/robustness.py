@@ -315,8 +315,10 @@ def robust_report(job, rho_max: float | None = None, exclude: dict[int, str] | N
     options = robust_options(exclude, gain_factor)
     gains = job.design().gains
     verdict = robust_verdict(job, options, rho_max)
-    verdict["plants"] = (f"{model_label(job.dynamic_model())} + Table 2 runs "
-                         f"{', '.join(str(r) for r in options.runs if r not in options.exclude_runs)}"
+    from reference.loop_analysis import delays_text
+
+    runs = [r for r in options.runs if r not in options.exclude_runs]
+    verdict["plants"] = (f"{model_label(job.dynamic_model())} + Table 2 runs {delays_text(runs)}"
                          f", nd {job['model']['nd'] - 1}-{job['model']['nd'] + 1}, filtered/raw"
                          + (f", plant gain x1/{gain_factor:g} and x{gain_factor:g}" if gain_factor else ""))
     verdict["excluded"] = [{"run": r, "reason": exclude[r]} for r in sorted(exclude or {})]
@@ -353,9 +355,9 @@ def _margin_line(m: dict) -> str:
     from reference.loop_analysis import delays_text
 
     lo, hi = m["stable_gain_range"]
-    return (f"GM {gm}; {n} gain crossover{'s' if n != 1 else ''}, {pm}; delay margin {dm}; advance margin {am};"
-            f" Ms {m['ms']:.2f}, Mt {m['mt']:.2f}; stable plant delays {delays_text(m['stable_delays'])};"
-            f" stable plant gain {lo:g}-{'inf' if hi is None else format(hi, '.3g')}")
+    return (f"GM {gm}; {n} gain crossover{'s' if n != 1 else ''}, {pm}; Ms {m['ms']:.2f}, Mt {m['mt']:.2f}\n"
+            f"                         delay margin {dm}; advance margin {am}; stable plant delays"
+            f" {delays_text(m['stable_delays'])}; stable plant gain {lo:g}-{'inf' if hi is None else format(hi, '.3g')}")
 
 
 def case_table(cases: list[dict], rho_max: float) -> list[str]:
@@ -365,7 +367,7 @@ def case_table(cases: list[dict], rho_max: float) -> list[str]:
     for c in cases:
         rows.setdefault(c["plant"], {})[(c["nd"], c["hypothesis"] == "raw")] = c["rho"]
     width = max(len(p) for p in rows) + 2
-    head = " " * width + "".join(f"nd {nd} {'raw' if raw else 'filt.':6s}" for nd, raw in cols)
+    head = (" " * width + "".join(f"nd {nd} {'raw' if raw else 'filt.':6s}" for nd, raw in cols)).rstrip()
     lines = [head]
     for plant, vals in rows.items():
         cells = []
