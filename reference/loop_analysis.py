@@ -486,9 +486,9 @@ class Case:
 def robust_cases(model: DynamicModel, gains, kalman_gain: float, kalman_phi: float = 1.0,
                  filter_gain: float = 0.2, options: PlantSetOptions = PlantSetOptions()) -> list[Case]:
     """Spectral radius of the loop for every plant of the set, in plant_set's order."""
-    ctrl = loop_controller(model, gains, kalman_gain, kalman_phi)
-    return [Case(p.label, p.nd, p.hypothesis, spectral_radius(ctrl, p))
-            for p in plant_set(model, filter_gain, options)]
+    plants = plant_set(model, filter_gain, options)
+    rhos = CaseSet(model, kalman_gain, kalman_phi, plants).spectral_radii(gains.g1, gains.g2, gains.g3)
+    return [Case(p.label, p.nd, p.hypothesis, float(r)) for p, r in zip(plants, rhos)]
 
 
 def worst_case(cases: list[Case]) -> Case:
