@@ -21,6 +21,13 @@ Per case, two closed loops (reference.simulate.closed_loop):
   rate limit bounds: the linear loop is unstable);
 * the job's plant noise (sensor noise and ripple) at the constant reference
   F(4.45 mm), 20 s: RMS of the filtered force about the reference after 3 s, N.
+
+Each case also gets the spectral radius of its exact linear loop (reference/loop_analysis.py, key
+linear_rho): rho >= 1 is exactly the set of cases that do not settle for the paper's gains.
+
+The second half is ``fswgen design --robust`` (issue 10): the linear loop on the same 66 plants
+(robust_report: cases, worst case, margins of both hypotheses, noise activity, the suggested
+specification of the robust search) and the verdict every weld module's header states (header_lines).
 """
 
 from __future__ import annotations

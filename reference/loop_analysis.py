@@ -400,9 +400,9 @@ def plant_set(model: DynamicModel, filter_gain: float, options: PlantSetOptions 
 class CaseSet:
     """The characteristic polynomials of many plants around one controller model, affine in g.
 
-    char = b z^nd v a Dp - g(z) [b (z^nd - 1) Dp + a z^nd Np] (from Dc Dp + Nc Np above), so with every
-    case padded to one degree (extra roots at 0) the spectral radii of a design are one batched eigvalue
-    problem (the robust search evaluates hundreds of designs).
+    char = b z^nd v a Dp - g(z) [b (z^nd - 1) Dp + a z^nd Np] (from Dc Dp + Nc Np above), so the
+    coefficients of a design are one matrix product and its spectral radii one batched eigenvalue problem
+    per degree (companion matrices; the robust search evaluates dozens of designs).
     """
 
     def __init__(self, model: DynamicModel, kalman_gain: float, kalman_phi: float, plants: list[LoopPlant]):
