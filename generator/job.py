@@ -308,7 +308,8 @@ class Job:
             found = robust_search(self.dynamic_model(), K, phi, kf, self.rho_max)
             if found is None:
                 raise DesignError(f"no specification of the robust search keeps every case at or below"
-                                  f" design.rho_max - 0.005 = {self.rho_max - 0.005:g} (fswgen design --robust shows the cases)")
+                                  f" design.rho_max - 0.005 = {self.rho_max - 0.005:g} with both wn neighbours below"
+                                  f" rho_max; without design.method, fswgen design --robust shows the cases")
             return found.spec
         return PoleSpec(d["tau_s"], d["wn_rad_s"], d["zeta"])
 

@@ -326,7 +326,7 @@ def robust_report(job, rho_max: float | None = None, exclude: dict[int, str] | N
 
     runs = [r for r in options.runs if r not in options.exclude_runs]
     verdict["plants"] = (f"{model_label(job.dynamic_model())} + Table 2 runs {delays_text(runs)}"
-                         f", nd {job['model']['nd'] - 1}-{job['model']['nd'] + 1}, filtered/raw"
+                         f", nd {max(0, job['model']['nd'] - 1)}-{job['model']['nd'] + 1}, filtered/raw"
                          + (f", plant gain x1/{gain_factor:g} and x{gain_factor:g}" if gain_factor else ""))
     verdict["excluded"] = [{"run": r, "reason": exclude[r]} for r in sorted(exclude or {})]
     verdict["gain_factor"] = gain_factor
@@ -427,7 +427,7 @@ def header_lines(job) -> list[str]:
     v = robust_verdict(job)
     nd = job["model"]["nd"]
     lines = [f"Robust check (fswgen design --robust; {len(v['cases'])} plants: the model and Table 2 runs 1-10,",
-             f"  nd {nd - 1}-{nd + 1}, filtered/raw): worst rho {v['worst']['rho']:.4f} ({v['worst_text']});",
+             f"  nd {max(0, nd - 1)}-{nd + 1}, filtered/raw): worst rho {v['worst']['rho']:.4f} ({v['worst_text']});",
              f"  {v['unstable']} unstable, {v['above_rho_max']} above {v['rho_max']:g}: {'ok' if v['pass'] else 'FAIL'}"]
     for hyp in ("filtered", "raw"):
         m = margins(loop_of(job, job.design().gains), _nominal_plant(job, hyp))

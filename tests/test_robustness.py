@@ -174,3 +174,24 @@ def test_cli_json_fast(capsys):
 
 def test_refuses_steptest_job(capsys):
     assert main(["robustness", "steptest_run1"]) == 2
+
+
+def test_design_robust_on_an_identified_model_job(tmp_path, capsys):
+    # a job on another model (Table 2 run 8's, nd 3): the plant set is that model and runs 1-10 at nd 2-4, and a
+    # robust job designed on it passes its own check (the search guarantees worst <= rho_max - 0.005)
+    import tomllib
+
+    from generator.job import JOBS_DIR
+    from tests.jobtoml import toml_dumps
+
+    raw = tomllib.loads((JOBS_DIR / "fig7_robust.toml").read_text())
+    a1, a2, b1, b2 = paper.TABLE2[8]
+    raw["model"] = {"a1": a1, "a2": a2, "b1": b1, "b2": b2, "nd": 3}
+    path = tmp_path / "run8_robust.toml"
+    path.write_text(toml_dumps(raw))
+    rc, out, err = _design(capsys, str(path), "--robust", "--json")
+    d = json.loads(out)
+    assert rc == 0, err
+    assert d["robust"]["cases"][0]["plant"] == "job model" and {c["nd"] for c in d["robust"]["cases"]} == {2, 3, 4}
+    assert d["robust"]["worst"]["rho"] <= 0.97 - 0.005 and d["method"] == "robust"
+    assert d["suggested"]["gains"] == [d["gains"][k] for k in ("g1", "g2", "g3")]
