@@ -8,7 +8,7 @@ key); the rendered text is then scanned and every identifier in it checked
 again (length per target, reserved words, case-insensitive uniqueness).
 
 Contract with reference/controller.py: the weld module's constants are
-``ControllerParams.constants()`` under the same names, its TRAP performs
+``ControllerParams.literals()`` under the same names, its TRAP performs
 ``Controller.step`` statement by statement in float32 and logs
 ``LOG_COLUMNS`` with ``LOG_DECIMALS`` decimals.
 """
@@ -20,7 +20,7 @@ from pathlib import Path
 
 import jinja2
 
-from reference.controller import FAULT_MESSAGES, GUARD_STOPPED_MESSAGE
+from reference.controller import FAULT_MESSAGES, GUARD_STOPPED_MESSAGE, Y_LOGGABLE_KN, Y_UNREADABLE_KN
 from reference.steptest import StepSchedule
 
 from generator import __version__, config
@@ -36,7 +36,7 @@ from generator.rapid_format import (
     scan_identifiers,
 )
 from reference import references as refs
-from reference.controller import LOG_COLUMNS
+from reference.controller import LOG_COLUMNS, rate_limit_per_sample_mm
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 TEMPLATES_DIR = REPO_ROOT / "templates"
@@ -225,7 +225,8 @@ def _robot(job: Job, target: str) -> dict:
         "p_end": target_of("end_mm"),
         "speeds": {
             "V_TRAVEL": rob["travel_speed_mm_s"],
-            "V_PLUNGE": rob["plunge_speed_mm_s"],
+            # plunge and the way out of the plate: never faster than the depth rate limit
+            "V_PLUNGE": plunge_speed_mm_s(job),
             "V_WELD": job["process"]["v_mm_s"],
             "V_RETRACT": rob["retract_speed_mm_s"],
         },
@@ -237,9 +238,29 @@ def _robot(job: Job, target: str) -> dict:
         "file_text": log_file,
         "offs_down": _offs_args(rob["corr_axis"], "CORR_SIGN * D0"),
         "offs_up": _offs_args(rob["corr_axis"], "-CORR_SIGN * APPROACH_MM"),
+        "offs_exit": _offs_args(rob["corr_axis"], "-CORR_SIGN * d_prev"),
         "offs_retract": _offs_args(rob["corr_axis"], "-CORR_SIGN * (APPROACH_MM + d_prev)"),
         "log_required": "TRUE" if rob["log_required"] else "FALSE",
     }
+
+
+def _cell_common(job: Job, ctx: dict) -> None:
+    """Context both kinds of module share: the cell, and how the log's ERROR handler writes."""
+    ctx["robot"] = _robot(job, ctx["target"])
+    # one string holds at most MAX_STRING characters, whatever the name's length
+    ctx["open_error_joined"] = len(OPEN_ERROR_PREFIX) + len(ctx["robot"]["file_text"]) <= MAX_STRING
+
+
+def plunge_speed_mm_s(job: Job) -> float:
+    """The speed of the plunge and of the retract out of the plate: within the depth rate limit."""
+    return min(job["robot"]["plunge_speed_mm_s"], job["limits"]["depth_rate_mm_s"])
+
+
+#: what the log file's ERROR handler writes before the file name, on one line when it fits
+OPEN_ERROR_PREFIX = "FSW: cannot open the log file "
+#: the path-correction guard's tolerance, mm: above the float32 rounding an incremental robot's sum
+#: of corrections gathers over a weld, far below any depth that matters (fault 4)
+CORR_TOL_MM = 0.001
 
 
 def _key_lines(job: Job, pairs: list[tuple[str, str]]) -> list[str]:
@@ -321,7 +342,7 @@ def _reference(job: Job, ref) -> dict:
 def weld_context(job: Job) -> dict:
     ctx = _common(job, "FSW axial-force controller")
     params = config.controller_params(job)
-    consts = params.constants()
+    consts = params.literals()
     try:
         ctx["consts"] = [(name, rapid_num(value), CONST_DOCS[name]) for name, value in consts.items()]
     except RapidFormatError as exc:
@@ -335,7 +356,6 @@ def weld_context(job: Job) -> dict:
         preview=preview,
         ref=_reference(job, ref),
         ref_text=_text(job, "reference", ref.describe()),
-        robot=_robot(job, ctx["target"]),
         model=job["model"],
         static=job["static"],
         process_factor=job.process_factor(),
@@ -351,6 +371,10 @@ def weld_context(job: Job) -> dict:
         "e_kN": "e", "u": "u", "d_cmd_mm": "d", "limited": "limited", "fault": "fault",
         "overruns": "overruns",
     }
+    _cell_common(job, ctx)
+    ctx["corr_tol"] = rapid_num(CORR_TOL_MM)
+    ctx["y_loggable"] = rapid_num(Y_LOGGABLE_KN)
+    ctx["y_unreadable"] = rapid_num(Y_UNREADABLE_KN)
     ctx["log_header"] = _header_lines(LOG_COLUMNS)
     ctx["log_pieces"] = log_pieces([(c, exprs[c], LOG_DECIMALS[c]) for c in LOG_COLUMNS])
     g = job["guards"]
@@ -378,7 +402,8 @@ def steptest_context(job: Job) -> dict:
     consts = [
         ("T_S", T_s, "sample period, s"),
         ("D0", d0, "plunge depth at the end of the dwell, mm"),
-        ("DD_MAX", job["limits"]["depth_rate_mm_s"] * T_s, "depth rate limit per sample, mm"),
+        ("DD_MAX", rate_limit_per_sample_mm(job["limits"]["depth_rate_mm_s"], T_s),
+         "depth rate limit per sample, mm"),
         ("F_SCALE", job["robot"]["force_scale_kN_per_V"], "force = F_SCALE * AInput + F_OFFSET"),
         ("F_OFFSET", job["robot"]["force_offset_kN"], "kN"),
     ]
@@ -390,7 +415,7 @@ def steptest_context(job: Job) -> dict:
         "levels": _wrap_aggregate(_nums(job, "steptest.depth_levels_mm", levels)),
         "seconds": sum(durations),
     }
-    ctx["robot"] = _robot(job, ctx["target"])
+    _cell_common(job, ctx)
     exprs = {"k": "k", "t_s": "k * T_S", "F_raw_kN": "y", "d_cmd_mm": "d"}
     ctx["log_header"] = _header_lines(STEPTEST_COLUMNS)
     ctx["log_pieces"] = log_pieces([(c, exprs[c], LOG_DECIMALS[c]) for c in STEPTEST_COLUMNS])

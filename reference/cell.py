@@ -5,6 +5,13 @@ describes it: the force sensor's analog input (force = scale * input + offset)
 and the depth command as a path correction along one axis,
 offset = sign * (d - d0) (absolute) or sign * (d - d_prev) (incremental).
 The plant advances one sample at the end of each run of the sampling TRAP.
+
+Whether the robot's CorrWrite replaces or adds to the offset (its "reading")
+is undocumented by ABB, so a cell run may use the reading the job does not
+declare (``corr_reading``); the weld module then checks CorrRead after each
+CorrWrite (fault 4), which :class:`Actuator` mirrors for the reference model.
+The job's own tooldata and wobjdata are declared by the cell
+(:func:`cell_program`), as a real cell declares them in a system module.
 """
 
 from __future__ import annotations
@@ -14,7 +21,7 @@ from pathlib import Path
 from typing import Protocol
 
 from reference.f32 import f32
-from reference.rapid import Hooks, RunResult, VirtualController
+from reference.rapid import Hooks, RunResult, VirtualController, load_program
 
 AXES = {"x": 0, "y": 1, "z": 2}
 
@@ -49,16 +56,20 @@ class Actuator:
     """The path correction as the robot applies it, in float32 as the trap writes it.
 
     ``written(d)`` is the offset the trap writes for depth command d (what the
-    RAPID statement computes); ``apply(offset)`` turns what was written into the
-    depth the tool is driven to. Both runs (RAPID and reference) go through it,
-    so both plants receive the same depth.
+    RAPID statement computes, by the job's declared mode); ``apply(offset)``
+    turns what was written into the depth the tool is driven to, by the robot's
+    reading (``robot_mode``, default the declared one; an adding robot sums in
+    float32, as the virtual controller does). Both runs (RAPID and reference)
+    go through it, so both plants receive the same depth.
     """
 
-    def __init__(self, wiring: Wiring):
+    def __init__(self, wiring: Wiring, robot_mode: str | None = None):
         self.w = wiring
+        self.robot_mode = wiring.corr_mode if robot_mode is None else robot_mode
         self.d0 = f32(wiring.depth0_mm)
         self.total_mm = 0.0
         self.d_prev = self.d0
+        self.writes_mm: list[float] = []  # every offset written, in order (a fault writes twice)
 
     def written(self, d: float) -> float:
         base = self.d0 if self.w.corr_mode == "absolute" else self.d_prev
@@ -66,11 +77,35 @@ class Actuator:
         return f32(f32(self.w.corr_sign) * f32(d - base))
 
     def apply(self, offset_mm: float) -> float:
-        if self.w.corr_mode == "absolute":
+        if self.robot_mode == "absolute":
             self.total_mm = offset_mm
         else:
-            self.total_mm += offset_mm
+            self.total_mm = f32(self.total_mm + offset_mm)
+        return self.depth_mm()
+
+    def depth_mm(self) -> float:
+        """The depth the tool is driven to by the corrections applied so far."""
         return self.w.depth0_mm + self.total_mm * self.w.corr_sign
+
+    def write_checked(self, d: float, d_prev: float, corr_tol_mm: float) -> bool:
+        """The weld trap's CorrWrite, CorrRead check and, on a mismatch, the write that puts the
+        tool back at d_prev (reference of templates/include/cell.j2 ``correction``).
+
+        Returns whether CorrRead matched the intended CORR_SIGN * (d - D0).
+        """
+        sign = f32(self.w.corr_sign)
+        off = self.written(d)
+        self.writes_mm.append(off)
+        self.apply(off)
+        now = f32(self.total_mm)
+        want = f32(sign * f32(d - self.d0))
+        if abs(f32(now - want)) <= f32(corr_tol_mm):
+            return True
+        hold = f32(sign * f32(d_prev - self.d0))
+        back = f32(hold - now) if self.w.corr_mode == "absolute" else hold
+        self.writes_mm.append(back)
+        self.apply(back)
+        return False
 
 
 class RecordedForce:
@@ -107,6 +142,7 @@ class CellRun:
     trap_start_s: list[float] = field(default_factory=list)
     moves: list[dict] = field(default_factory=list)
     tcp_at_sample_mm: list[list[float]] = field(default_factory=list)
+    depth_at_sample_end_mm: list[float] = field(default_factory=list)  # the tool's depth after each sample
 
     def file_text(self, name: str) -> str | None:
         return self.result.files.get(name)
@@ -118,11 +154,17 @@ def run_cell(
     plant: ForcePlant | None,
     files_dir: Path | None = None,
     tpwrite=None,
+    corr_reading: str | None = None,
     **vc_settings,
 ) -> CellRun:
-    """Run ``main`` of a loaded program with the plant behind the sensor and the correction."""
+    """Run ``main`` of a loaded program with the plant behind the sensor and the correction.
+
+    corr_reading: how the robot's CorrWrite acts, "absolute" or "incremental" (default: as the
+    job declares it, wiring.corr_mode).
+    """
     run = CellRun(result=None)  # type: ignore[arg-type]
-    act = Actuator(wiring)
+    corr_reading = wiring.corr_mode if corr_reading is None else corr_reading
+    act = Actuator(wiring, corr_reading)
     axis = AXES[wiring.corr_axis]
     sample_trap = wiring.sample_trap.lower()
     forces, trap_starts, tcps = run.forces_kN, run.trap_start_s, run.tcp_at_sample_mm
@@ -163,6 +205,7 @@ def run_cell(
         nonlocal in_sample
         if name.lower() == sample_trap:
             in_sample = False
+            run.depth_at_sample_end_mm.append(act.depth_mm())
             if plant is not None and started:
                 plant.advance()
 
@@ -170,7 +213,35 @@ def run_cell(
         analog_input=analog_input, corr_write=corr_write, on_trap_start=on_trap_start,
         on_trap_end=on_trap_end, on_move=run.moves.append, tpwrite=tpwrite,
     )
-    vc_settings.setdefault("corr_mode", wiring.corr_mode)
+    vc_settings["corr_mode"] = corr_reading
     vc = VirtualController(program, files_dir=files_dir, signals={wiring.force_signal: "ai"}, hooks=hooks, **vc_settings)
     run.result = vc.run()
     return run
+
+
+#: the cell's declaration of a job's own tool and work object: a TCP on the flange axis and the
+#: work object at the world frame (the plate's coordinates are the work object's)
+_TOOLDATA = "[TRUE, [[0, 0, 0], [1, 0, 0, 0]], [1, [0, 0, 1], [1, 0, 0, 0], 0, 0, 0]]"
+_WOBJDATA = '[FALSE, TRUE, "", [[0, 0, 0], [1, 0, 0, 0]], [[0, 0, 0], [1, 0, 0, 0]]]'
+_PREDEFINED_CELL = {"tool0", "wobj0"}
+
+
+def cell_program(text: str, filename: str, target: str = "irc5", tool: str = "tool0", wobj: str = "wobj0"):
+    """Load a module on a cell that declares the tooldata ``tool`` and the wobjdata ``wobj``.
+
+    The declarations are added on the module's MODULE line (so every line number stays the
+    module's own); tool0 and wobj0 are predefined and not declared again.
+    """
+    decls = []
+    if tool.lower() not in _PREDEFINED_CELL:
+        decls.append(f"PERS tooldata {tool} := {_TOOLDATA};")
+    if wobj.lower() not in _PREDEFINED_CELL:
+        decls.append(f"PERS wobjdata {wobj} := {_WOBJDATA};")
+    if decls:
+        lines = text.split("\n")
+        for i, line in enumerate(lines):
+            if line.lstrip().upper().startswith("MODULE "):
+                lines[i] = line + " " + " ".join(decls)
+                break
+        text = "\n".join(lines)
+    return load_program(text, filename, target=target)

@@ -22,7 +22,7 @@ import math
 from dataclasses import asdict, dataclass
 from typing import NamedTuple, Protocol
 
-from reference.f32 import f32, f32_pow
+from reference.f32 import f32, f32_down, f32_pow, f32_up
 
 
 class ReferenceSignal(Protocol):
@@ -71,8 +71,7 @@ class ControllerParams:
     def constants(self) -> dict[str, float]:
         """Named constants as the RAPID module declares them (float64 values).
 
-        The generator writes each as a CONST num; the float32 mode rounds each
-        once, exactly as the robot reads the literal.
+        The generator writes :meth:`literals`, which the float32 mode uses.
         """
         kb1 = self.process_factor * self.b1
         kb2 = self.process_factor * self.b2
@@ -107,8 +106,26 @@ class ControllerParams:
             "F_ABORT": self.force_abort_kN,
         }
 
+    def literals(self) -> dict[str, float]:
+        """The constants as the module's CONST num literals (the float32 mode's values).
+
+        Each is rounded once to float32, exactly as the robot reads the literal,
+        but the depth limits and the rate limit are rounded inward (D_MAX := 4.8
+        would read as 4.80000019 mm), so that the robot never exceeds a limit.
+        """
+        out = {name: f32(v) for name, v in self.constants().items()}
+        out["D_MIN"] = f32_up(self.depth_min_mm)
+        out["D_MAX"] = f32_down(self.depth_max_mm)
+        out["DD_MAX"] = rate_limit_per_sample_mm(self.depth_rate_mm_s, self.T_s)
+        return out
+
     def to_dict(self) -> dict:
         return asdict(self)
+
+
+def rate_limit_per_sample_mm(depth_rate_mm_s: float, T_s: float) -> float:
+    """The depth step allowed per sample as a float32 literal, rounded inward (section V)."""
+    return f32_down(depth_rate_mm_s * T_s)
 
 
 class Sample(NamedTuple):
@@ -134,11 +151,19 @@ FAULT_NONE = 0
 FAULT_SENSOR_RANGE = 1  # reading outside the sensor's range
 FAULT_SENSOR_FROZEN = 2  # the same reading frozen_samples times in a row
 FAULT_FORCE_MAX = 3  # force above force_abort_kN
+FAULT_CORR_MISMATCH = 4  # CorrRead after CorrWrite is not the intended total offset
 FAULT_MESSAGES = {
     FAULT_SENSOR_RANGE: "force sensor out of range",
     FAULT_SENSOR_FROZEN: "force sensor frozen",
     FAULT_FORCE_MAX: "force above maximum",
+    FAULT_CORR_MISMATCH: "path correction mismatch",
 }
+
+
+#: a reading the range guard stops at is logged as itself when its magnitude is below Y_LOGGABLE_KN
+#: (it then fits the log line: render.LOG_INT_DIGITS), else (NaN, huge) as Y_UNREADABLE_KN
+Y_LOGGABLE_KN = 1e6
+Y_UNREADABLE_KN = -999999.0
 
 
 def fault_pendant_lines(fault: int, k: int) -> list[str]:
@@ -196,7 +221,7 @@ class Controller:
         if precision == "float32":
             self._q, self._pow = f32, f32_pow
             self._ref = reference.value_f32
-            self.c = {name: f32(v) for name, v in params.constants().items()}
+            self.c = params.literals()
         else:
             self._q, self._pow = _identity, math.pow
             self._ref = reference.value_kN
@@ -221,13 +246,22 @@ class Controller:
         self.n_same = 0
         self.fault = FAULT_NONE
 
-    def step(self, ai: float, k: int) -> Sample:
-        """One sample: the force sensor's analog input in, depth command out."""
+    def step(self, ai: float, k: int, write_depth=None) -> Sample:
+        """One sample: the force sensor's analog input in, depth command out.
+
+        write_depth(d, d_prev) -> bool, when given, writes the depth to the robot
+        where the module does (after the limits, before the histories) and says
+        whether the robot's path correction reads back as intended; False trips
+        the path-correction guard (fault 4): this sample is held like a guard's.
+        """
         q, c, nd = self._q, self.c, self.params.nd
         y = q(q(c["F_SCALE"] * q(ai)) + c["F_OFFSET"])
-        # Guards: sensor range, overload, frozen sensor (checked before the reading is used)
-        if y < c["SENSOR_MIN"] or y > c["SENSOR_MAX"]:
+        # Guards: sensor range, overload, frozen sensor (checked before the reading is used);
+        # written as "not inside" so that a NaN reading trips the range guard
+        if not (y >= c["SENSOR_MIN"] and y <= c["SENSOR_MAX"]):
             self.fault = FAULT_SENSOR_RANGE
+            if not abs(y) < q(Y_LOGGABLE_KN):
+                y = q(Y_UNREADABLE_KN)
         elif y > c["F_ABORT"]:
             self.fault = FAULT_FORCE_MAX
         else:
@@ -267,6 +301,10 @@ class Controller:
         fb = q(q(q(c["G1"] * e) + q(c["G2"] * self.e_1)) + q(c["G3"] * self.e_2))
         u = q(q(q(q(q(c["KB1MKB2"] * uh[0]) + q(c["KB2"] * uh[1])) + ff) - fb) / c["KB1"])
         d, u, limited = depth_from_u(u, self.d_prev, c, q, self._pow)
+        if write_depth is not None and not write_depth(d, self.d_prev):
+            self.fault = FAULT_CORR_MISMATCH
+            return Sample(k, q(k * c["T_S"]), y, self.f_hat, self._ref(k), self.e1_1, self.e_1,
+                          self.uh[0], self.d_prev, 1, self.fault, 0)
         # histories
         uh.pop()
         uh.insert(0, u)

@@ -26,9 +26,10 @@ on CPython 3.11 (200 000 calls): array.array 0.017 s, struct pack/unpack
 from __future__ import annotations
 
 import math
+import struct
 from array import array
 
-__all__ = ["f32", "f32_sin_deg", "f32_cos_deg", "f32_pow", "f32_exp", "f32_sqrt", "FLT_EPS"]
+__all__ = ["f32", "f32_down", "f32_up", "f32_sin_deg", "f32_cos_deg", "f32_pow", "f32_exp", "f32_sqrt", "FLT_EPS"]
 
 #: float32 machine epsilon (2**-23).
 FLT_EPS = 2.0**-23
@@ -40,6 +41,25 @@ def f32(x: float) -> float:
     """Round ``x`` to the nearest float32 and return it as a Python float."""
     _buf[0] = x
     return _buf[0]
+
+
+def f32_down(x: float) -> float:
+    """The largest float32 <= x: an upper limit rounded inward when it becomes a literal."""
+    v = f32(x)
+    return v if v <= x else _f32_next(v, -1)
+
+
+def f32_up(x: float) -> float:
+    """The smallest float32 >= x: a lower limit rounded inward when it becomes a literal."""
+    v = f32(x)
+    return v if v >= x else _f32_next(v, +1)
+
+
+def _f32_next(v: float, direction: int) -> float:
+    """The float32 neighbour of the finite nonzero float32 v towards +inf (1) or -inf (-1)."""
+    (bits,) = struct.unpack("<i", struct.pack("<f", v))
+    bits += direction if v > 0 else -direction
+    return struct.unpack("<f", struct.pack("<i", bits))[0]
 
 
 def f32_sin_deg(x: float) -> float:

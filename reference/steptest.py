@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from reference.controller import rate_limit_per_sample_mm
 from reference.f32 import f32
 
 
@@ -29,7 +30,7 @@ class StepSchedule:
         """Depth commanded at samples 0..n-1 in float32: the segment's level, then the rate limit."""
         levels = [f32(v) for v in self.depth_levels_mm]
         ends = self.boundaries()
-        dd_max = f32(self.depth_rate_mm_s * self.T_s)
+        dd_max = rate_limit_per_sample_mm(self.depth_rate_mm_s, self.T_s)  # the module's DD_MAX
         d_prev = f32(self.initial_depth_mm)
         out = []
         for k in range(n):

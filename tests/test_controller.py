@@ -415,7 +415,9 @@ def test_nan_force_anti_windup_invariant():
     params = make_params()
     forces = [3.7] * 5 + [float("nan")] + [3.7] * 20
     samples = run_open(Controller(params, Constant(3.7)), forces)
-    for s in samples:
+    # the NaN trips the range guard (issue 9): the weld stops there, the depth held
+    assert samples[5].fault == 1 and all(s.fault == 0 for s in samples[:5])
+    for s in samples[:5]:
         if s.limited:
             assert s.u == math.pow(s.d_cmd_mm, GAMMA)
         else:

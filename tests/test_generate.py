@@ -50,11 +50,20 @@ def test_every_controller_constant_reads_back_as_its_float32(stem):
     job = load_job(stem)
     text = render(job)
     consts = consts_of(text)
-    expected = config.controller_params(job).constants()
+    params = config.controller_params(job)
+    expected = params.constants()
     assert len(expected) == 27  # 24 controller constants + 3 guard thresholds
+    inward = {"D_MIN": 1, "D_MAX": -1, "DD_MAX": -1}  # limits: the float32 on the safe side
     for name, value in expected.items():
         assert name in consts, name
-        assert np.float32(consts[name]) == np.float32(value), (name, consts[name], value)
+        lit = np.float32(consts[name])
+        if name in inward:
+            assert (lit >= value if inward[name] > 0 else lit <= value), (name, consts[name], value)
+            # and the literal is the float32 nearest the limit on that side
+            step = np.nextafter(lit, np.float32(-inward[name] * np.inf))
+            assert (float(step) < value if inward[name] > 0 else float(step) > value), name
+        else:
+            assert lit == np.float32(value), (name, consts[name], value)
     assert consts["ND"] == "5" and consts["PREVIEW"] == "0"
     assert "CONST num ND2 := ND + 2;" in text and "VAR num uh{ND2};" in text
 
@@ -83,7 +92,9 @@ TRAP_GUARDS = [
     "IF fault <> 0 RETURN;",
     "IF ClkRead(clk_weld) - (k + 1) * T_S > LATE_S overruns := overruns + 1;",
     "y := F_SCALE * AInput(aiFswForce) + F_OFFSET;",
-    "IF y < SENSOR_MIN OR y > SENSOR_MAX THEN", "fault := 1;",
+    # "not inside": a NaN reading trips it (issue 9); such a reading is logged as Y_UNREADABLE
+    "IF NOT (y >= SENSOR_MIN AND y <= SENSOR_MAX) THEN", "fault := 1;",
+    "IF NOT (Abs(y) < Y_LOGGABLE) y := Y_UNREADABLE;",
     "ELSEIF y > F_ABORT THEN", "fault := 3;",
     "ELSE", "IF k > 0 AND y = y_last THEN", "n_same := n_same + 1;", "ELSE", "n_same := 0;", "ENDIF",
     "y_last := y;", "IF n_same >= FROZEN_N - 1 fault := 2;", "ENDIF",
@@ -109,6 +120,10 @@ TRAP_ORDER = [
     "IF dd > DD_MAX THEN", "d := d_prev + DD_MAX;", "ELSEIF dd < -DD_MAX THEN", "d := d_prev - DD_MAX;", "ENDIF",
     "IF d <> d_free limited := 1;", "IF limited = 1 THEN", "u := Pow(d, GAMMA);", "ENDIF",
     "corr_ofs.z := CORR_SIGN * (d - D0);", "CorrWrite cd_depth, corr_ofs;",
+    # the CorrRead check (issue 9): on a robot that adds, put the tool back at d_prev and stop
+    "corr_now := CorrRead();", "IF NOT (Abs(corr_now.z - CORR_SIGN * (d - D0)) <= CORR_TOL) THEN",
+    "fault := 4;", "corr_ofs.z := CORR_SIGN * (d_prev - D0) - corr_now.z;", "CorrWrite cd_depth, corr_ofs;",
+    "FaultStop;", "RETURN;", "ENDIF",
     "FOR i FROM ND2 TO 2 STEP -1 DO", "j := i - 1;", "uh{i} := uh{j};", "ENDFOR", "uh{1} := u;",
     "e1_2 := e1_1;", "e1_1 := e1;", "e_2 := e_1;", "e_1 := e;", "d_prev := d;",
 ]
@@ -255,12 +270,15 @@ def test_steptest_module_and_depth_schedule():
     text = render(job)
     assert "CONST num ST_DEPTH{ST_N} := [4.191, 4.454, 4.716, 4.454, 4.191];" in text
     assert "CONST num ST_END{ST_N} := [100, 200, 300, 400, 500];" in text
-    assert consts_of(text)["D0"] == "4.191" and consts_of(text)["DD_MAX"] == "0.05"
+    # 0.5 mm/s * 0.1 s, rounded inward: 0.05 is 0.0500000007 in float32, the float32 below it is
+    # 0x3D4CCCCC = 13421772 * 2^-28 = 0.04999999701976776
+    assert consts_of(text)["D0"] == "4.191" and consts_of(text)["DD_MAX"] == "0.049999997"
+    assert float(np.float32(0.049999997)) == 13421772 * 2.0**-28 < 0.05
     assert "d := DepthAt(k);" in text and "CorrWrite cd_depth, corr_ofs;" in text
     d = steptest_depths_f32(job, 520)
     f = np.float32
     assert d[0] == d[99] == f(4.191)
-    assert d[100] == f(f(4.191) + f(0.05))  # the rate limit ramps the step
+    assert d[100] == f(f(4.191) + f(0.049999997))  # the rate limit ramps the step
     assert d[105] == f(4.454) and d[104] < f(4.454)  # 0.263 mm at 0.05 mm per sample: 6 samples
     assert d[519] == f(4.191)
 

@@ -38,10 +38,14 @@ def assert_stopped_and_retracted(r, log, code, k_fault):
     d = log.column("d_cmd_mm")
     assert d[-1] == d[-2]  # the depth is held: the fault sample repeats the last command
     assert len(r.offsets_mm) == k_fault  # no correction written at or after the fault
-    trav, retract = r.moves[2], r.moves[3]
-    assert retract["t_start_s"] == pytest.approx(r.trap_start_s[-1])  # the traverse ended at the fault
-    assert retract["target_mm"][:2] == pytest.approx(retract["start_mm"][:2])  # straight up
-    assert retract["target_mm"][2] == pytest.approx(5.0, abs=1e-4)  # to the approach height
+    trav, out, retract = r.moves[2], r.moves[3], r.moves[4]
+    assert out["t_start_s"] == pytest.approx(r.trap_start_s[-1])  # the traverse ended at the fault
+    for m in (out, retract):
+        assert m["target_mm"][:2] == pytest.approx(m["start_mm"][:2])  # straight up
+    # out of the plate (z = 0) at the depth rate, then at the retract speed to the approach height
+    assert out["target_mm"][2] == pytest.approx(0.0, abs=1e-4) and out["v_mm_s"] <= 0.5
+    assert retract["target_mm"][2] == pytest.approx(5.0, abs=1e-4)
+    assert retract["v_mm_s"] == pytest.approx(JOB["robot"]["retract_speed_mm_s"])
     assert retract["target_mm"][0] < trav["target_mm"][0] - 100  # well before the end of the weld
 
 
@@ -77,7 +81,7 @@ def test_force_above_maximum_retracts():
 def test_no_guard_trips_on_the_nominal_plant():
     r, log = run(config.plant(JOB))
     assert set(log.column("fault")) == {0.0}
-    assert len(log) == 917 and r.moves[3]["target_mm"][0] == pytest.approx(200.0)
+    assert len(log) == 917 and r.moves[4]["target_mm"][0] == pytest.approx(200.0)
 
 
 def test_u_not_positive_goes_to_the_shallow_limit_not_deeper():
@@ -119,4 +123,86 @@ def test_log_optional_welds_without_a_log():
     r, log = run(config.plant(job), program=program, job=job, devices=("USB:",))
     assert log is None and r.result.files == {}
     assert r.result.tp_lines == ["FSW: cannot open the log file fig7_constant.csv"]
-    assert len(r.offsets_mm) == 917 and len(r.moves) == 4  # the weld ran
+    assert len(r.offsets_mm) == 917 and len(r.moves) == 5  # the weld ran
+
+
+class NaNSensor:
+    """A plant whose sensor reads NaN from sample k_nan (a broken A/D path); the Plant's own
+    config refuses a NaN reading, so the fault is injected around it."""
+
+    def __init__(self, plant, k_nan):
+        self.plant, self.k_nan, self.k = plant, k_nan, 0
+
+    def reset(self, d):
+        self.k = 0
+        self.plant.reset(d)
+
+    def measure_kN(self):
+        return float("nan") if self.k >= self.k_nan else self.plant.measure_kN()
+
+    def command_depth_mm(self, d):
+        self.plant.command_depth_mm(d)
+
+    def advance(self):
+        self.k += 1
+        self.plant.advance()
+
+
+def test_nan_reading_trips_the_range_guard_in_the_module():
+    # issue 9: "y < SENSOR_MIN OR y > SENSOR_MAX" is false for NaN; the module must stop at the NaN
+    r, log = run(NaNSensor(config.plant(JOB), 20))
+    assert log.column("F_raw_kN")[-1] == -999999  # logged as unreadable (NumToStr has no NaN)
+    assert_stopped_and_retracted(r, log, 1, 20)
+    assert "FSW: force sensor out of range at sample 20" in r.result.tp_lines
+
+
+def test_nan_reading_trips_the_range_guard_in_the_reference_model():
+    ctrl = config.controller(JOB, precision="float32")
+    assert ctrl.step(3.7, 0).fault == 0
+    s = ctrl.step(float("nan"), 1)
+    assert s.fault == 1 and s.F_raw_kN == -999999
+    ctrl64 = config.controller(JOB)
+    assert ctrl64.step(float("nan"), 0).fault == 1
+
+
+def test_long_log_name_error_handler_does_not_overflow_a_string():
+    # issue 9: with a log_file longer than 50 characters the ERROR handler's message itself
+    # failed with ERR_STRTOOLONG; the name is written on its own line instead
+    raw = tomllib.loads((JOBS_DIR / "fig7_constant.toml").read_text())
+    name = "w" * 70 + ".csv"
+    raw.setdefault("robot", {})["log_file"] = name
+    job = validate(copy.deepcopy(raw), JOBS_DIR / "fig7_constant.toml")
+    program = load_program(render(job), "fig7_longlog.mod")
+    r, log = run(config.plant(job), program=program, job=job, devices=("USB:",))
+    assert r.result.tp_lines == ["FSW: cannot open the log file", name,
+                                 "FSW: no log file, the weld does not start"]
+    assert all(len(line) <= 80 for line in r.result.tp_lines)
+
+
+def test_corrwrite_that_adds_trips_fault_4_and_keeps_the_depth():
+    # issue 9: on a robot whose CorrWrite accumulates, the absolute fig7 module drove the tool to
+    # -41.9 mm; the CorrRead check now stops it within one sample, with the tool at the last depth
+    r, log = run(config.plant(JOB), corr_reading="incremental")
+    fault = log.column("fault")
+    assert fault[-1] == 4 and all(f == 0 for f in fault[:-1])
+    k = int(log.column("k")[-1])
+    assert k <= 2  # the first samples already move the depth away from D0
+    assert "FSW: path correction mismatch at sample %d" % k in r.result.tp_lines
+    d = log.column("d_cmd_mm")
+    # the tool ends every sample at the commanded depth (within float32 rounding)
+    assert [round(x, 5) for x in r.depth_at_sample_end_mm[:len(d)]] == [round(x, 5) for x in d]
+    assert all(4.17 - 1e-6 <= x <= 4.8 + 1e-6 for x in r.depth_at_sample_end_mm)
+    assert len(r.moves) == 5 and r.moves[4]["target_mm"][2] == pytest.approx(5.0, abs=1e-3)
+
+
+def test_corrwrite_that_replaces_trips_fault_4_for_an_incremental_job():
+    raw = tomllib.loads((JOBS_DIR / "fig7_constant.toml").read_text())
+    raw.setdefault("robot", {})["corr_mode"] = "incremental"
+    job = validate(copy.deepcopy(raw), JOBS_DIR / "fig7_constant.toml")
+    program = load_program(render(job), "fig7_incr.mod")
+    r, log = run(config.plant(job), program=program, job=job)  # as declared: no fault
+    assert set(log.column("fault")) == {0.0} and len(log) == 917
+    r, log = run(config.plant(job), program=program, job=job, corr_reading="absolute")
+    assert log.column("fault")[-1] == 4 and len(log) <= 3
+    d = log.column("d_cmd_mm")
+    assert [round(x, 5) for x in r.depth_at_sample_end_mm[:len(d)]] == [round(x, 5) for x in d]
