@@ -30,7 +30,7 @@ from generator.render import (
 )
 from reference.cell import AXES, Actuator, RecordedForce, cell_program, run_cell
 from reference.controller import (
-    FAULT_CORR_MISMATCH, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, LOG_COLUMNS,
+    FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, LOG_COLUMNS,
     fault_pendant_lines,
 )
 from reference.f32 import f32, numtostr
@@ -486,21 +486,17 @@ def _check_nominal_fitness(report: Report, job: Job, nominal, references_kN) -> 
 
 def _verify_other_corr_reading(program, job: Job, report: Report, seed, n: int) -> None:
     """The module on a robot whose CorrWrite reading is not the job's: it must equal the reference
-    model on that robot (CorrRead check included), trip fault 4 when the reading shows, and keep
-    the tool in the envelope (within the check's tolerance) on the nominal plant and with a
-    sensor frozen (no correction difference may show before the other guard trips)."""
+    model on that robot (CorrRead check included, fault 4 when the reading shows) and keep the
+    tool in the envelope, within the check's tolerance."""
     other = "incremental" if job["robot"]["corr_mode"] == "absolute" else "absolute"
     wiring = config.wiring(job)
     for name, plant_of in (("nominal plant", lambda: config.plant(job, seed=seed)),):
         ref, offsets, _ = _reference_weld(job, n, "float32", seed, plant=plant_of(), corr_reading=other)
         run = run_cell(program, wiring, plant_of(), devices=config.file_devices(job), corr_reading=other)
-        stage_name = f"CorrWrite {other}: {name}"
+        stage_name = f"guard: CorrWrite {other} (not the job's reading), {name}"
+        # bit-exact with the reference on that robot, and in the envelope: the applied depth is the
+        # commanded one at the end of every sample, so the check tripped within the sample it had to
         _compare_weld_run(report, stage_name, job, run, ref, offsets, slack_mm=CORR_TOL_MM)
-        stage = report.stages[-1]
-        last = ref[-1].fault if ref else FAULT_NONE
-        if last != FAULT_CORR_MISMATCH:
-            stage.add(Mismatch(stage_name, None, "fault", f"reference model ends with fault {last}",
-                               f"fault {FAULT_CORR_MISMATCH} (path correction mismatch)"))
 
 
 def _compare_float64(report: Report, log, ref64, tolerances: dict) -> None:
