@@ -22,7 +22,7 @@ MODULE FswStepRun1
   ! Constants
   CONST num T_S := 0.1;  ! sample period, s
   CONST num D0 := 4.191;  ! plunge depth at the end of the dwell, mm
-  CONST num DD_MAX := 0.05;  ! depth rate limit per sample, mm
+  CONST num DD_MAX := 0.049999997;  ! depth rate limit per sample, mm
   CONST num F_SCALE := 1;  ! force = F_SCALE * AInput + F_OFFSET
   CONST num F_OFFSET := 0;  ! kN
   CONST num ST_N := 5;  ! number of segments
@@ -69,7 +69,7 @@ MODULE FswStepRun1
       TPWrite "FSW: no log file, the weld does not start";
       RETURN;
     ENDIF
-    ! Approach above the start point, plunge at V_PLUNGE to D0, dwell
+    ! Approach above the start point, plunge at V_PLUNGE (within the depth rate) to D0, dwell
     MoveJ Offs(P_START, 0, 0, -CORR_SIGN * APPROACH_MM), V_TRAVEL, fine, tool0 \WObj:=wobj0;
     MoveL Offs(P_START, 0, 0, CORR_SIGN * D0), V_PLUNGE, fine, tool0 \WObj:=wobj0;
     WaitTime DWELL_S;
@@ -83,8 +83,10 @@ MODULE FswStepRun1
     ! Traverse at v along the nominal depth D0; the TRAP corrects the depth
     MoveL Offs(P_END, 0, 0, CORR_SIGN * D0), V_WELD, fine, tool0 \WObj:=wobj0 \Corr;
     IDelete ir_sample;
-    ! Retract straight up from where the tool is, close the log, correction off
+    ! Retract straight up from where the tool is: out of the plate at V_PLUNGE
+    ! (within the depth rate), then to the approach height; close the log, correction off
     p_here := CRobT(\Tool:=tool0 \WObj:=wobj0);
+    MoveL Offs(p_here, 0, 0, -CORR_SIGN * d_prev), V_PLUNGE, fine, tool0 \WObj:=wobj0;
     MoveL Offs(p_here, 0, 0, -CORR_SIGN * (APPROACH_MM + d_prev)), V_RETRACT, fine, tool0 \WObj:=wobj0;
     IF log_ok Close log_io;
     CorrDiscon cd_depth;
