@@ -28,9 +28,9 @@ from generator.logs import LogError, parse_log
 from generator.render import (
     CORR_TOL_MM, LOG_DECIMALS, REPO_ROOT, STEPTEST_COLUMNS, plunge_speed_mm_s, steptest_schedule,
 )
-from reference.cell import AXES, Actuator, RecordedForce, cell_program, run_cell
+from reference.cell import AXES, Actuator, FaultySensor, RecordedForce, cell_program, run_cell
 from reference.controller import (
-    FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, LOG_COLUMNS,
+    FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, LOG_COLUMNS, Y_LOGGABLE_KN,
     fault_pendant_lines,
 )
 from reference.f32 import f32, numtostr
@@ -300,6 +300,7 @@ def _verify_late_samples(program, job: Job, report: Report, seed, n: int, nomina
                 stage.add(Mismatch(stage.name, k, c, a, b))
     if count == 0:
         stage.add(Mismatch(stage.name, None, "overruns", "no late sample", "late samples"))
+    _check_envelope(stage, job, run, log)
     for k, (a, b) in enumerate(zip(run.offsets_mm, offsets)):
         if a != b:
             stage.add(Mismatch(stage.name, k, "CorrWrite", repr(a), repr(b)))
@@ -324,6 +325,11 @@ def guard_scenarios(job: Job) -> list[tuple[str, dict, int]]:
 
     out = [(f"reading {x:g} kN", reading(x), expect(x))
            for x in (smax + eps, smax - eps, smin - eps, smin + eps, fmax + eps, fmax - eps)]
+    # a reading that is not a number (the range guard is written so that it trips), and one at the
+    # largest magnitude the log line takes (logged as Y_UNREADABLE_KN from there on)
+    out.append(("reading NaN", {"bad_reading_at_s": 2.0, "bad_reading_kN": math.nan}, FAULT_SENSOR_RANGE))
+    out.append((f"reading {Y_LOGGABLE_KN:g} kN", {"bad_reading_at_s": 2.0, "bad_reading_kN": Y_LOGGABLE_KN},
+                FAULT_SENSOR_RANGE))
     out.append(("sensor frozen", {"freeze_at_s": 2.0}, FAULT_SENSOR_FROZEN))
     out.append(("sensor frozen from the start", {"freeze_at_s": 0.0}, FAULT_SENSOR_FROZEN))
     return out
@@ -339,8 +345,12 @@ def _verify_guards(program, job: Job, report: Report, seed, n: int) -> None:
 
     def faulty_plant(opts):
         pr = job["process"]
-        return Plant(job.dynamic_model(), job.static_model(), pr["v_mm_s"], job.spindle_krpm,
-                     replace(base, **opts), seed=job["plant"]["seed"] if seed is None else seed)
+        opts = dict(opts)
+        bad = (opts.pop("bad_reading_at_s"), opts.pop("bad_reading_kN")) if "bad_reading_at_s" in opts else None
+        plant = Plant(job.dynamic_model(), job.static_model(), pr["v_mm_s"], job.spindle_krpm,
+                      replace(base, **opts), seed=job["plant"]["seed"] if seed is None else seed)
+        # the plant's own faults are finite readings: a NaN is put in front of its sensor
+        return plant if bad is None else FaultySensor(plant, round(bad[0] / _T(job)), bad[1])
 
     for name, opts, code in guard_scenarios(job):
         ref, offsets, _ = _reference_weld(job, n, "float32", seed, plant=faulty_plant(opts))

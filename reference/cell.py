@@ -91,16 +91,19 @@ class Actuator:
         """The weld trap's CorrWrite, CorrRead check and, on a mismatch, the write that puts the
         tool back at d_prev (reference of templates/include/cell.j2 ``correction``).
 
-        Returns whether CorrRead matched the intended CORR_SIGN * (d - D0).
+        Returns whether CorrRead matched: for an absolute job exactly the offset written, for an
+        incremental one the intended CORR_SIGN * (d - D0) within corr_tol_mm.
         """
         sign = f32(self.w.corr_sign)
         off = self.written(d)
         self.writes_mm.append(off)
         self.apply(off)
         now = f32(self.total_mm)
-        want = f32(sign * f32(d - self.d0))
-        if abs(f32(now - want)) <= f32(corr_tol_mm):
-            return True
+        if self.w.corr_mode == "absolute":
+            if now == off:  # the robot replaced: CorrRead is the offset just written
+                return True
+        elif abs(f32(now - f32(sign * f32(d - self.d0)))) <= f32(corr_tol_mm):
+            return True  # the robot added: the sum is the intended offset, within its rounding
         hold = f32(sign * f32(d_prev - self.d0))
         back = f32(hold - now) if self.w.corr_mode == "absolute" else hold
         self.writes_mm.append(back)
@@ -131,6 +134,27 @@ class RecordedForce:
 
     def advance(self) -> None:
         self.k += 1
+
+
+class FaultySensor:
+    """A plant whose sensor shows ``reading_kN`` (NaN, say) from sample ``from_k`` on."""
+
+    def __init__(self, plant: ForcePlant, from_k: int, reading_kN: float):
+        self.plant, self.from_k, self.reading_kN, self.k = plant, from_k, reading_kN, 0
+
+    def reset(self, initial_depth_mm: float) -> None:
+        self.k = 0
+        self.plant.reset(initial_depth_mm)
+
+    def measure_kN(self) -> float:
+        return self.reading_kN if self.k >= self.from_k else self.plant.measure_kN()
+
+    def command_depth_mm(self, d: float) -> None:
+        self.plant.command_depth_mm(d)
+
+    def advance(self) -> None:
+        self.k += 1
+        self.plant.advance()
 
 
 @dataclass

@@ -121,7 +121,7 @@ TRAP_ORDER = [
     "IF d <> d_free limited := 1;", "IF limited = 1 THEN", "u := Pow(d, GAMMA);", "ENDIF",
     "corr_ofs.z := CORR_SIGN * (d - D0);", "CorrWrite cd_depth, corr_ofs;",
     # the CorrRead check (issue 9): on a robot that adds, put the tool back at d_prev and stop
-    "corr_now := CorrRead();", "IF NOT (Abs(corr_now.z - CORR_SIGN * (d - D0)) <= CORR_TOL) THEN",
+    "corr_now := CorrRead();", "IF NOT (corr_now.z = corr_ofs.z) THEN",
     "fault := 4;", "corr_ofs.z := CORR_SIGN * (d_prev - D0) - corr_now.z;", "CorrWrite cd_depth, corr_ofs;",
     "FaultStop;", "RETURN;", "ENDIF",
     "FOR i FROM ND2 TO 2 STEP -1 DO", "j := i - 1;", "uh{i} := uh{j};", "ENDFOR", "uh{1} := u;",
@@ -414,3 +414,64 @@ def test_written_files_get_the_ordinary_mode(tmp_path):
         assert stat.S_IMODE((tmp_path / "a.mod").stat().st_mode) == 0o640
     finally:
         os.umask(umask)
+
+
+# ----------------------------------------------------------------- issue 9: plunge, retract, log name
+def _speed(text, name):
+    return float(re.search(rf"CONST speeddata {name} := \[([^,]+),", text).group(1))
+
+
+def test_plunge_and_exit_never_faster_than_the_depth_rate_whatever_the_job_says():
+    # finding: plunge_speed_mm_s = 5 was accepted, ten times the 0.5 mm/s limit; a job may be refused
+    # for it at load, and the module uses min(plunge speed, depth rate) in any case
+    job = load_job("fig7_constant")
+    job["robot"]["plunge_speed_mm_s"] = 5.0  # past the loader, as a job it could not refuse
+    job["limits"]["depth_rate_mm_s"] = 0.3
+    text = render(job)
+    assert _speed(text, "V_PLUNGE") == 0.3 and _speed(text, "V_RETRACT") == 5.0
+    lines = [ln.strip() for ln in text.splitlines()]
+    plunge = "MoveL Offs(P_START, 0, 0, CORR_SIGN * D0), V_PLUNGE, fine, tool0 \\WObj:=wobj0;"
+    exit_ = "MoveL Offs(p_here, 0, 0, -CORR_SIGN * d_prev), V_PLUNGE, fine, tool0 \\WObj:=wobj0;"
+    up = "MoveL Offs(p_here, 0, 0, -CORR_SIGN * (APPROACH_MM + d_prev)), V_RETRACT, fine, tool0 \\WObj:=wobj0;"
+    assert plunge in lines
+    # out of the plate at V_PLUNGE first, then up to the approach height at V_RETRACT
+    assert lines.index(exit_) + 1 == lines.index(up)
+    job["robot"]["plunge_speed_mm_s"] = 0.2  # slower than the rate: the job's speed
+    assert _speed(render(job), "V_PLUNGE") == 0.2
+
+
+def test_steptest_plunge_and_exit_within_the_depth_rate():
+    job = load_job("steptest_run1")
+    job["robot"]["plunge_speed_mm_s"] = 4.0
+    text = render(job)
+    assert _speed(text, "V_PLUNGE") == job["limits"]["depth_rate_mm_s"]
+    assert "MoveL Offs(p_here, 0, 0, -CORR_SIGN * d_prev), V_PLUNGE, fine" in text
+
+
+@pytest.mark.parametrize("length", [10, 50, 51, 80])
+def test_log_open_error_message_fits_a_rapid_string_for_any_name(length):
+    # finding: with log_file longer than 50 characters the OpenLog ERROR handler failed with
+    # ERR_STRTOOLONG ("FSW: cannot open the log file " is 30 characters)
+    job = load_job("fig7_constant")
+    name = "x" * (length - 4) + ".csv"
+    job["robot"]["log_file"] = name
+    text = render(job)
+    handler = text.split("  PROC OpenLog()")[1].split("  ENDPROC")[0].split("  ERROR")[1]
+    tp = [ln.strip() for ln in handler.splitlines() if ln.strip().startswith("TPWrite")]
+    if 30 + length <= 80:
+        assert tp == ['TPWrite "FSW: cannot open the log file " + LOG_FILE;']
+    else:
+        assert tp == ['TPWrite "FSW: cannot open the log file";', "TPWrite LOG_FILE;"]
+
+
+def test_corrread_check_per_declared_mode():
+    # absolute: CorrRead must be the offset just written, exactly; on a robot that adds, the write
+    # that puts the tool back is the difference. incremental: the sum within CORR_TOL; on a robot
+    # that replaces, the write is the held depth's whole offset
+    absolute = render(load_job("fig7_constant"))
+    assert "IF NOT (corr_now.z = corr_ofs.z) THEN" in absolute and "CORR_TOL" not in absolute
+    assert "corr_ofs.z := CORR_SIGN * (d_prev - D0) - corr_now.z;" in absolute
+    incr = render(job_from("fig7_constant", lambda r: r.setdefault("robot", {}).update(corr_mode="incremental")))
+    assert "CONST num CORR_TOL := 0.001;" in incr
+    assert "IF NOT (Abs(corr_now.z - CORR_SIGN * (d - D0)) <= CORR_TOL) THEN" in incr
+    assert "      corr_ofs.z := CORR_SIGN * (d_prev - D0);\n" in incr

@@ -168,10 +168,10 @@ def test_nan_reading_trips_the_range_guard_in_the_reference_model():
 def test_long_log_name_error_handler_does_not_overflow_a_string():
     # issue 9: with a log_file longer than 50 characters the ERROR handler's message itself
     # failed with ERR_STRTOOLONG; the name is written on its own line instead
-    raw = tomllib.loads((JOBS_DIR / "fig7_constant.toml").read_text())
+    # (set past the loader, which may bound the name: the module must be safe whatever it is)
     name = "w" * 70 + ".csv"
-    raw.setdefault("robot", {})["log_file"] = name
-    job = validate(copy.deepcopy(raw), JOBS_DIR / "fig7_constant.toml")
+    job = load_job("fig7_constant")
+    job["robot"]["log_file"] = name
     program = load_program(render(job), "fig7_longlog.mod")
     r, log = run(config.plant(job), program=program, job=job, devices=("USB:",))
     assert r.result.tp_lines == ["FSW: cannot open the log file", name,

@@ -229,8 +229,8 @@ JOB_CONSTANT = {
 # Guard comparisons at equality: observable only for a reading exactly at the threshold (a float32
 # force that equals 0.5, 6 or 5.5 kN to the last bit); verify's guard stage reads 3 N either side.
 EQUALITY_ONLY = {
-    (T, "IF y < SENSOR_MIN OR y > SENSOR_MAX THEN", "<", 0): "y = SENSOR_MIN exactly",
-    (T, "IF y < SENSOR_MIN OR y > SENSOR_MAX THEN", ">", 0): "y = SENSOR_MAX exactly",
+    (T, "IF NOT (y >= SENSOR_MIN AND y <= SENSOR_MAX) THEN", ">=", 0): "y = SENSOR_MIN exactly",
+    (T, "IF NOT (y >= SENSOR_MIN AND y <= SENSOR_MAX) THEN", "<=", 0): "y = SENSOR_MAX exactly",
     (T, "ELSEIF y > F_ABORT THEN", ">", 0): "y = F_ABORT exactly",
     (T, "IF ClkRead(clk_weld) - (k + 1) * T_S > LATE_S overruns := overruns + 1;", ">", 0):
         "a sample exactly LATE_S late",
