@@ -56,7 +56,6 @@ MODULE FswFig7
   CONST num LATE_S := 0.05;  ! guard: a sample this late (s) counts as a trap overrun
   CONST num Y_LOGGABLE := 1000000;  ! kN: a larger reading does not fit the log line
   CONST num Y_UNREADABLE := -999999;  ! kN: logged for a reading not a number or not loggable
-  CONST num CORR_TOL := 0.001;  ! guard: CorrRead this far (mm) from the intended offset is a mismatch
 
   ! Reference data
   CONST num REF_LEVEL := 3.7;  ! reference force, kN
@@ -324,10 +323,10 @@ MODULE FswFig7
     CorrWrite cd_depth, corr_ofs;
     ! Path correction check: whether CorrWrite replaces or adds to the offset is not
     ! documented; CorrRead (the total correction of the connected generators) must be
-    ! the intended CORR_SIGN * (d - D0). On a robot that adds, put the
-    ! tool back at the last depth within this sample and stop (fault 4)
+    ! the offset just written, exactly. On a robot that adds, put the tool back at the
+    ! last depth within this sample and stop (fault 4)
     corr_now := CorrRead();
-    IF NOT (Abs(corr_now.z - CORR_SIGN * (d - D0)) <= CORR_TOL) THEN
+    IF NOT (corr_now.z = corr_ofs.z) THEN
       fault := 4;
       corr_ofs.z := CORR_SIGN * (d_prev - D0) - corr_now.z;
       CorrWrite cd_depth, corr_ofs;
