@@ -249,6 +249,10 @@ def _cell_common(job: Job, ctx: dict) -> None:
     ctx["robot"] = _robot(job, ctx["target"])
     # one string holds at most MAX_STRING characters, whatever the name's length
     ctx["open_error_joined"] = len(OPEN_ERROR_PREFIX) + len(ctx["robot"]["file_text"]) <= MAX_STRING
+    # the CorrRead check after CorrWrite (fault 4) and what the pendant says after a guard
+    ctx["corr_tol"] = rapid_num(CORR_TOL_MM)
+    ctx["fault_messages"] = FAULT_MESSAGES
+    ctx["guard_stopped_message"] = GUARD_STOPPED_MESSAGE
 
 
 def plunge_speed_mm_s(job: Job) -> float:
@@ -372,15 +376,12 @@ def weld_context(job: Job) -> dict:
         "overruns": "overruns",
     }
     _cell_common(job, ctx)
-    ctx["corr_tol"] = rapid_num(CORR_TOL_MM)
     ctx["y_loggable"] = rapid_num(Y_LOGGABLE_KN)
     ctx["y_unreadable"] = rapid_num(Y_UNREADABLE_KN)
     ctx["log_header"] = _header_lines(LOG_COLUMNS)
     ctx["log_pieces"] = log_pieces([(c, exprs[c], LOG_DECIMALS[c]) for c in LOG_COLUMNS])
     g = job["guards"]
     ctx["guards"] = {"frozen_n": g["frozen_samples"], "late_s": rapid_num(g["late_sample_s"])}
-    ctx["fault_messages"] = FAULT_MESSAGES
-    ctx["guard_stopped_message"] = GUARD_STOPPED_MESSAGE
     pr = job["process"]
     ctx["log_keys"] = _key_lines(job, [
         ("job", ctx["job_name"]), ("hash", job.source_hash), ("module", ctx["module"]),

@@ -30,7 +30,7 @@ from generator.render import (
 )
 from reference.cell import AXES, Actuator, FaultySensor, RecordedForce, cell_program, run_cell
 from reference.controller import (
-    FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, LOG_COLUMNS, Y_LOGGABLE_KN,
+    FAULT_CORR_MISMATCH, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, LOG_COLUMNS, Y_LOGGABLE_KN,
     fault_pendant_lines,
 )
 from reference.f32 import f32, numtostr
@@ -530,39 +530,60 @@ def _verify_steptest(program, job: Job, report: Report, seed) -> None:
     scale, offset = f32(r["force_scale_kN_per_V"]), f32(r["force_offset_kN"])
     T = f32(job["steptest"]["T_s"])
 
-    def reference(plant):
+    def reference(plant, corr_reading=None):
+        """Rows, offsets and forces of the step test on a robot with that CorrWrite reading; the
+        module's CorrRead check ends it with the depth held (fault 4), as in a weld."""
         plant.reset(wiring.depth0_mm)
-        act = Actuator(wiring)
-        rows, offsets, forces = [], [], []
+        act = Actuator(wiring, corr_reading)
+        rows, forces, fault_k = [], [], None
+        d_prev = f32(wiring.depth0_mm)
         for k in range(n):
             force = plant.measure_kN()
             forces.append(force)
             y = f32(f32(scale * f32(wiring.sensor_input(force))) + offset)
-            off = act.written(depths[k])
-            offsets.append(off)
-            plant.command_depth_mm(act.apply(off))
-            plant.advance()
+            ok = act.write_checked(depths[k], d_prev, CORR_TOL_MM)
+            d = depths[k] if ok else d_prev
             rows.append([numtostr(k, 0), numtostr(f32(k * T), LOG_DECIMALS["t_s"]),
-                         numtostr(y, LOG_DECIMALS["F_raw_kN"]), numtostr(depths[k], LOG_DECIMALS["d_cmd_mm"])])
-        return rows, offsets, forces
+                         numtostr(y, LOG_DECIMALS["F_raw_kN"]), numtostr(d, LOG_DECIMALS["d_cmd_mm"])])
+            if not ok:
+                fault_k = k
+                break
+            plant.command_depth_mm(act.depth_mm())
+            plant.advance()
+            d_prev = d
+        return rows, act.writes_mm, forces, fault_k
 
-    rows, offsets, forces = reference(config.plant(job, seed=seed))
+    rows, offsets, forces, _ = reference(config.plant(job, seed=seed))
     replay = run_cell(program, wiring, RecordedForce(forces), devices=config.file_devices(job))
-    log = _compare_run(report, "replay", job, replay, rows, offsets, STEPTEST_COLUMNS)
+    log = _compare_run(report, "replay", job, replay, rows, offsets, STEPTEST_COLUMNS, pendant=[])
     _check_envelope(report.stages[-1], job, replay, log)
     closed = run_cell(program, wiring, config.plant(job, seed=seed), devices=config.file_devices(job))
-    log = _compare_run(report, "closed_loop", job, closed, rows, offsets, STEPTEST_COLUMNS)
+    log = _compare_run(report, "closed_loop", job, closed, rows, offsets, STEPTEST_COLUMNS, pendant=[])
     _check_envelope(report.stages[-1], job, closed, log)
     report.overruns = closed.result.overruns
     _check_nominal_fitness(report, job, closed, [])
+    # the robot whose CorrWrite reading is not the job's: stopped by the CorrRead check
+    other = "incremental" if r["corr_mode"] == "absolute" else "absolute"
+    rows, offsets, _, fault_k = reference(config.plant(job, seed=seed), other)
+    run = run_cell(program, wiring, config.plant(job, seed=seed), devices=config.file_devices(job),
+                   corr_reading=other)
+    stopped = fault_k is not None
+    log = _compare_run(report, f"guard: CorrWrite {other} (not the job's reading), nominal plant", job, run,
+                       rows, offsets, STEPTEST_COLUMNS,
+                       motion=_fault_motion_problems(job, run) if stopped else None,
+                       pendant=fault_pendant_lines(FAULT_CORR_MISMATCH, fault_k) if stopped else [])
+    _check_envelope(report.stages[-1], job, run, log, slack_mm=CORR_TOL_MM)
 
 
 # --------------------------------------------------------------------------- shared checks
-def _compare_run(report, stage_name, job, run, expected_rows, ref_offsets, columns, motion=None):
+def _compare_run(report, stage_name, job, run, expected_rows, ref_offsets, columns, motion=None, pendant=None):
+    """pendant: the teach-pendant lines expected (None: not checked here)."""
     stage = StageResult(stage_name)
     report.stages.append(stage)
     for problem in _motion_problems(job, run) if motion is None else motion:
         stage.add(Mismatch(stage_name, None, "motion", problem, "as the job says"))
+    if pendant is not None and run.result.tp_lines != pendant:
+        stage.add(Mismatch(stage_name, None, "motion", f"teach pendant {run.result.tp_lines}", f"{pendant}"))
     log_name = _log_file(job)
     text = run.file_text(log_name)
     if text is None:

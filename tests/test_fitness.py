@@ -321,3 +321,20 @@ def test_accepted_weld_job_stays_in_the_envelope_and_a_dead_sensor_stops_it(raw,
         t_stop = run.moves[3]["t_start_s"] - run.moves[2]["t_start_s"]  # the traverse ended
         assert t_stop <= (k_dead + 1) * T + frozen * T + T + 1e-6, (opts, t_stop)
         assert len(run.moves) == 5 and run.moves[4]["target_mm"][2] > job["robot"]["start_mm"][2]
+
+
+def test_step_test_is_stopped_by_the_corrread_check_on_a_robot_that_adds():
+    # an open-loop step test moves the depth in steps: on a robot that adds, the first step's
+    # offset would be added again at every sample; the check stops it one sample after the step
+    job = load_job("steptest_run1")
+    prog = cell_program((REPO_ROOT / "rapid_out" / "steptest_run1.mod").read_text(), "st.mod")
+    run = run_cell(prog, config.wiring(job), config.plant(job), corr_reading="incremental")
+    log = parse_log(run.file_text("steptest_run1.csv"), "log")
+    d = log.column("d_cmd_mm")
+    k_step = 100  # the first segment lasts 10 s at T = 0.1 s; the depth first moves at k = 100
+    assert len(log) == k_step + 2 and d[-1] == d[-2] != d[0]
+    assert run.result.tp_lines == [f"FSW: path correction mismatch at sample {k_step + 1}",
+                                   "FSW: weld stopped by a guard, tool retracted"]
+    assert [round(x, 5) for x in run.depth_at_sample_end_mm[:len(d)]] == [round(x, 5) for x in d]
+    rep = verify_module(REPO_ROOT / "rapid_out" / "steptest_run1.mod")
+    assert rep.ok and any("CorrWrite incremental" in s.name and s.ok for s in rep.stages)
