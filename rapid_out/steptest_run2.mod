@@ -52,11 +52,13 @@ MODULE FswStepRun2
   VAR num d;  ! depth command, mm
   VAR num dd;
   VAR num d_prev;  ! depth command of the last sample, mm
+  VAR num fault;  ! 0, or 4: the path correction check stopped the test
 
   ! Interrupt, path correction, log file
   VAR intnum ir_sample;
   VAR corrdescr cd_depth;
   VAR pos corr_ofs;
+  VAR pos corr_now;  ! CorrRead after CorrWrite
   VAR iodev log_io;
   VAR bool log_ok;  ! the log file is open
   VAR clock clk_weld;  ! time since the first ITimer, for late samples
@@ -81,6 +83,7 @@ MODULE FswStepRun2
     ClkStart clk_weld;
     ITimer T_S, ir_sample;
     ! Traverse at v along the nominal depth D0; the TRAP corrects the depth
+    ! (a guard in the TRAP ends this motion early with ClearPath)
     MoveL Offs(P_END, 0, 0, CORR_SIGN * D0), V_WELD, fine, tool0 \WObj:=wobj0 \Corr;
     IDelete ir_sample;
     ! Retract straight up from where the tool is: out of the plate at V_PLUNGE
@@ -90,6 +93,7 @@ MODULE FswStepRun2
     MoveL Offs(p_here, 0, 0, -CORR_SIGN * (APPROACH_MM + d_prev)), V_RETRACT, fine, tool0 \WObj:=wobj0;
     IF log_ok Close log_io;
     CorrDiscon cd_depth;
+    IF fault <> 0 TPWrite "FSW: weld stopped by a guard, tool retracted";
   ENDPROC
 
   ! Log file: # key=value lines, then the column header (one line per sample follows)
@@ -125,7 +129,20 @@ MODULE FswStepRun2
   ! State at the end of the dwell: at D0
   PROC InitTest()
     d_prev := D0;
+    fault := 0;
     k := 0;
+  ENDPROC
+
+  ! The path correction check tripped: hold the depth, log this sample, tell the
+  ! operator, and end the traverse so that main retracts
+  PROC FaultStop()
+    d := d_prev;
+    IF log_ok Write log_io, NumToStr(k, 0) + "," + NumToStr(k * T_S, 2) + "," + NumToStr(y, 6) + ","
+      + NumToStr(d, 6);
+    TPWrite "FSW: path correction mismatch at sample " + NumToStr(k, 0);
+    StopMove;
+    ClearPath;
+    StartMove;
   ENDPROC
 
   ! Depth of the segment that sample k falls in (the last one after the end)
@@ -138,6 +155,8 @@ MODULE FswStepRun2
 
   ! One step-test sample, every T_S: read the force, command the depth, log
   TRAP TrSample
+    ! After the path correction check tripped the test is being stopped: no more samples
+    IF fault <> 0 RETURN;
     ! Measured force, kN: scaled analog input (eq. 2)
     y := F_SCALE * AInput(aiFswForce) + F_OFFSET;
     ! Commanded depth, rate limited (section V)
@@ -151,6 +170,18 @@ MODULE FswStepRun2
     ! Depth to the robot: path correction along z (absolute CorrWrite)
     corr_ofs.z := CORR_SIGN * (d - D0);
     CorrWrite cd_depth, corr_ofs;
+    ! Path correction check: whether CorrWrite replaces or adds to the offset is not
+    ! documented; CorrRead (the total correction of the connected generators) must be
+    ! the offset just written, exactly. On a robot that adds, put the tool back at the
+    ! last depth within this sample and stop (fault 4)
+    corr_now := CorrRead();
+    IF NOT (corr_now.z = corr_ofs.z) THEN
+      fault := 4;
+      corr_ofs.z := CORR_SIGN * (d_prev - D0) - corr_now.z;
+      CorrWrite cd_depth, corr_ofs;
+      FaultStop;
+      RETURN;
+    ENDIF
     d_prev := d;
     ! Log line: k,t_s,F_raw_kN,d_cmd_mm
     IF log_ok Write log_io, NumToStr(k, 0) + "," + NumToStr(k * T_S, 2) + "," + NumToStr(y, 6) + ","
