@@ -58,10 +58,13 @@ def test_every_controller_constant_reads_back_as_its_float32(stem):
         assert name in consts, name
         lit = np.float32(consts[name])
         if name in inward:
-            assert (lit >= value if inward[name] > 0 else lit <= value), (name, consts[name], value)
+            # compared as Python floats (float64): a numpy float32 against a Python float would
+            # round the limit to float32 first and hide the excess
+            got = float(lit)
+            assert (got >= value if inward[name] > 0 else got <= value), (name, consts[name], value)
             # and the literal is the float32 nearest the limit on that side
-            step = np.nextafter(lit, np.float32(-inward[name] * np.inf))
-            assert (float(step) < value if inward[name] > 0 else float(step) > value), name
+            step = float(np.nextafter(lit, np.float32(-inward[name] * np.inf)))
+            assert (step < value if inward[name] > 0 else step > value), name
         else:
             assert lit == np.float32(value), (name, consts[name], value)
     assert consts["ND"] == "5" and consts["PREVIEW"] == "0"
