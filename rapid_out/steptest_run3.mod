@@ -22,7 +22,7 @@ MODULE FswStepRun3
   ! Constants
   CONST num T_S := 0.1;  ! sample period, s
   CONST num D0 := 4.191;  ! plunge depth at the end of the dwell, mm
-  CONST num DD_MAX := 0.05;  ! depth rate limit per sample, mm
+  CONST num DD_MAX := 0.049999997;  ! depth rate limit per sample, mm
   CONST num F_SCALE := 1;  ! force = F_SCALE * AInput + F_OFFSET
   CONST num F_OFFSET := 0;  ! kN
   CONST num ST_N := 5;  ! number of segments
@@ -52,11 +52,13 @@ MODULE FswStepRun3
   VAR num d;  ! depth command, mm
   VAR num dd;
   VAR num d_prev;  ! depth command of the last sample, mm
+  VAR num fault;  ! 0, or 4: the path correction check stopped the test
 
   ! Interrupt, path correction, log file
   VAR intnum ir_sample;
   VAR corrdescr cd_depth;
   VAR pos corr_ofs;
+  VAR pos corr_now;  ! CorrRead after CorrWrite
   VAR iodev log_io;
   VAR bool log_ok;  ! the log file is open
   VAR clock clk_weld;  ! time since the first ITimer, for late samples
@@ -69,7 +71,7 @@ MODULE FswStepRun3
       TPWrite "FSW: no log file, the weld does not start";
       RETURN;
     ENDIF
-    ! Approach above the start point, plunge at V_PLUNGE to D0, dwell
+    ! Approach above the start point, plunge at V_PLUNGE (within the depth rate) to D0, dwell
     MoveJ Offs(P_START, 0, 0, -CORR_SIGN * APPROACH_MM), V_TRAVEL, fine, tool0 \WObj:=wobj0;
     MoveL Offs(P_START, 0, 0, CORR_SIGN * D0), V_PLUNGE, fine, tool0 \WObj:=wobj0;
     WaitTime DWELL_S;
@@ -81,13 +83,17 @@ MODULE FswStepRun3
     ClkStart clk_weld;
     ITimer T_S, ir_sample;
     ! Traverse at v along the nominal depth D0; the TRAP corrects the depth
+    ! (a guard in the TRAP ends this motion early with ClearPath)
     MoveL Offs(P_END, 0, 0, CORR_SIGN * D0), V_WELD, fine, tool0 \WObj:=wobj0 \Corr;
     IDelete ir_sample;
-    ! Retract straight up from where the tool is, close the log, correction off
+    ! Retract straight up from where the tool is: out of the plate at V_PLUNGE
+    ! (within the depth rate), then to the approach height; close the log, correction off
     p_here := CRobT(\Tool:=tool0 \WObj:=wobj0);
+    MoveL Offs(p_here, 0, 0, -CORR_SIGN * d_prev), V_PLUNGE, fine, tool0 \WObj:=wobj0;
     MoveL Offs(p_here, 0, 0, -CORR_SIGN * (APPROACH_MM + d_prev)), V_RETRACT, fine, tool0 \WObj:=wobj0;
     IF log_ok Close log_io;
     CorrDiscon cd_depth;
+    IF fault <> 0 TPWrite "FSW: weld stopped by a guard, tool retracted";
   ENDPROC
 
   ! Log file: # key=value lines, then the column header (one line per sample follows)
@@ -123,7 +129,20 @@ MODULE FswStepRun3
   ! State at the end of the dwell: at D0
   PROC InitTest()
     d_prev := D0;
+    fault := 0;
     k := 0;
+  ENDPROC
+
+  ! The path correction check tripped: hold the depth, log this sample, tell the
+  ! operator, and end the traverse so that main retracts
+  PROC FaultStop()
+    d := d_prev;
+    IF log_ok Write log_io, NumToStr(k, 0) + "," + NumToStr(k * T_S, 2) + "," + NumToStr(y, 6) + ","
+      + NumToStr(d, 6);
+    TPWrite "FSW: path correction mismatch at sample " + NumToStr(k, 0);
+    StopMove;
+    ClearPath;
+    StartMove;
   ENDPROC
 
   ! Depth of the segment that sample k falls in (the last one after the end)
@@ -136,6 +155,8 @@ MODULE FswStepRun3
 
   ! One step-test sample, every T_S: read the force, command the depth, log
   TRAP TrSample
+    ! After the path correction check tripped the test is being stopped: no more samples
+    IF fault <> 0 RETURN;
     ! Measured force, kN: scaled analog input (eq. 2)
     y := F_SCALE * AInput(aiFswForce) + F_OFFSET;
     ! Commanded depth, rate limited (section V)
@@ -149,6 +170,18 @@ MODULE FswStepRun3
     ! Depth to the robot: path correction along z (absolute CorrWrite)
     corr_ofs.z := CORR_SIGN * (d - D0);
     CorrWrite cd_depth, corr_ofs;
+    ! Path correction check: whether CorrWrite replaces or adds to the offset is not
+    ! documented; CorrRead (the total correction of the connected generators) must be
+    ! the offset just written, exactly. On a robot that adds, put the tool back at the
+    ! last depth within this sample and stop (fault 4)
+    corr_now := CorrRead();
+    IF NOT (corr_now.z = corr_ofs.z) THEN
+      fault := 4;
+      corr_ofs.z := CORR_SIGN * (d_prev - D0) - corr_now.z;
+      CorrWrite cd_depth, corr_ofs;
+      FaultStop;
+      RETURN;
+    ENDIF
     d_prev := d;
     ! Log line: k,t_s,F_raw_kN,d_cmd_mm
     IF log_ok Write log_io, NumToStr(k, 0) + "," + NumToStr(k * T_S, 2) + "," + NumToStr(y, 6) + ","

@@ -50,11 +50,23 @@ def test_every_controller_constant_reads_back_as_its_float32(stem):
     job = load_job(stem)
     text = render(job)
     consts = consts_of(text)
-    expected = config.controller_params(job).constants()
+    params = config.controller_params(job)
+    expected = params.constants()
     assert len(expected) == 27  # 24 controller constants + 3 guard thresholds
+    inward = {"D_MIN": 1, "D_MAX": -1, "DD_MAX": -1}  # limits: the float32 on the safe side
     for name, value in expected.items():
         assert name in consts, name
-        assert np.float32(consts[name]) == np.float32(value), (name, consts[name], value)
+        lit = np.float32(consts[name])
+        if name in inward:
+            # compared as Python floats (float64): a numpy float32 against a Python float would
+            # round the limit to float32 first and hide the excess
+            got = float(lit)
+            assert (got >= value if inward[name] > 0 else got <= value), (name, consts[name], value)
+            # and the literal is the float32 nearest the limit on that side
+            step = float(np.nextafter(lit, np.float32(-inward[name] * np.inf)))
+            assert (step < value if inward[name] > 0 else step > value), name
+        else:
+            assert lit == np.float32(value), (name, consts[name], value)
     assert consts["ND"] == "5" and consts["PREVIEW"] == "0"
     assert "CONST num ND2 := ND + 2;" in text and "VAR num uh{ND2};" in text
 
@@ -83,7 +95,9 @@ TRAP_GUARDS = [
     "IF fault <> 0 RETURN;",
     "IF ClkRead(clk_weld) - (k + 1) * T_S > LATE_S overruns := overruns + 1;",
     "y := F_SCALE * AInput(aiFswForce) + F_OFFSET;",
-    "IF y < SENSOR_MIN OR y > SENSOR_MAX THEN", "fault := 1;",
+    # "not inside": a NaN reading trips it (issue 9); such a reading is logged as Y_UNREADABLE
+    "IF NOT (y >= SENSOR_MIN AND y <= SENSOR_MAX) THEN", "fault := 1;",
+    "IF NOT (Abs(y) < Y_LOGGABLE) y := Y_UNREADABLE;",
     "ELSEIF y > F_ABORT THEN", "fault := 3;",
     "ELSE", "IF k > 0 AND y = y_last THEN", "n_same := n_same + 1;", "ELSE", "n_same := 0;", "ENDIF",
     "y_last := y;", "IF n_same >= FROZEN_N - 1 fault := 2;", "ENDIF",
@@ -109,6 +123,10 @@ TRAP_ORDER = [
     "IF dd > DD_MAX THEN", "d := d_prev + DD_MAX;", "ELSEIF dd < -DD_MAX THEN", "d := d_prev - DD_MAX;", "ENDIF",
     "IF d <> d_free limited := 1;", "IF limited = 1 THEN", "u := Pow(d, GAMMA);", "ENDIF",
     "corr_ofs.z := CORR_SIGN * (d - D0);", "CorrWrite cd_depth, corr_ofs;",
+    # the CorrRead check (issue 9): on a robot that adds, put the tool back at d_prev and stop
+    "corr_now := CorrRead();", "IF NOT (corr_now.z = corr_ofs.z) THEN",
+    "fault := 4;", "corr_ofs.z := CORR_SIGN * (d_prev - D0) - corr_now.z;", "CorrWrite cd_depth, corr_ofs;",
+    "FaultStop;", "RETURN;", "ENDIF",
     "FOR i FROM ND2 TO 2 STEP -1 DO", "j := i - 1;", "uh{i} := uh{j};", "ENDFOR", "uh{1} := u;",
     "e1_2 := e1_1;", "e1_1 := e1;", "e_2 := e_1;", "e_1 := e;", "d_prev := d;",
 ]
@@ -258,12 +276,15 @@ def test_steptest_module_and_depth_schedule():
     text = render(job)
     assert "CONST num ST_DEPTH{ST_N} := [4.191, 4.454, 4.716, 4.454, 4.191];" in text
     assert "CONST num ST_END{ST_N} := [100, 200, 300, 400, 500];" in text
-    assert consts_of(text)["D0"] == "4.191" and consts_of(text)["DD_MAX"] == "0.05"
+    # 0.5 mm/s * 0.1 s, rounded inward: 0.05 is 0.0500000007 in float32, the float32 below it is
+    # 0x3D4CCCCC = 13421772 * 2^-28 = 0.04999999701976776
+    assert consts_of(text)["D0"] == "4.191" and consts_of(text)["DD_MAX"] == "0.049999997"
+    assert float(np.float32(0.049999997)) == 13421772 * 2.0**-28 < 0.05
     assert "d := DepthAt(k);" in text and "CorrWrite cd_depth, corr_ofs;" in text
     d = steptest_depths_f32(job, 520)
     f = np.float32
     assert d[0] == d[99] == f(4.191)
-    assert d[100] == f(f(4.191) + f(0.05))  # the rate limit ramps the step
+    assert d[100] == f(f(4.191) + f(0.049999997))  # the rate limit ramps the step
     assert d[105] == f(4.454) and d[104] < f(4.454)  # 0.263 mm at 0.05 mm per sample: 6 samples
     assert d[519] == f(4.191)
 
@@ -399,3 +420,64 @@ def test_written_files_get_the_ordinary_mode(tmp_path):
         assert stat.S_IMODE((tmp_path / "a.mod").stat().st_mode) == 0o640
     finally:
         os.umask(umask)
+
+
+# ----------------------------------------------------------------- issue 9: plunge, retract, log name
+def _speed(text, name):
+    return float(re.search(rf"CONST speeddata {name} := \[([^,]+),", text).group(1))
+
+
+def test_plunge_and_exit_never_faster_than_the_depth_rate_whatever_the_job_says():
+    # finding: plunge_speed_mm_s = 5 was accepted, ten times the 0.5 mm/s limit; a job may be refused
+    # for it at load, and the module uses min(plunge speed, depth rate) in any case
+    job = load_job("fig7_constant")
+    job["robot"]["plunge_speed_mm_s"] = 5.0  # past the loader, as a job it could not refuse
+    job["limits"]["depth_rate_mm_s"] = 0.3
+    text = render(job)
+    assert _speed(text, "V_PLUNGE") == 0.3 and _speed(text, "V_RETRACT") == 5.0
+    lines = [ln.strip() for ln in text.splitlines()]
+    plunge = "MoveL Offs(P_START, 0, 0, CORR_SIGN * D0), V_PLUNGE, fine, tool0 \\WObj:=wobj0;"
+    exit_ = "MoveL Offs(p_here, 0, 0, -CORR_SIGN * d_prev), V_PLUNGE, fine, tool0 \\WObj:=wobj0;"
+    up = "MoveL Offs(p_here, 0, 0, -CORR_SIGN * (APPROACH_MM + d_prev)), V_RETRACT, fine, tool0 \\WObj:=wobj0;"
+    assert plunge in lines
+    # out of the plate at V_PLUNGE first, then up to the approach height at V_RETRACT
+    assert lines.index(exit_) + 1 == lines.index(up)
+    job["robot"]["plunge_speed_mm_s"] = 0.2  # slower than the rate: the job's speed
+    assert _speed(render(job), "V_PLUNGE") == 0.2
+
+
+def test_steptest_plunge_and_exit_within_the_depth_rate():
+    job = load_job("steptest_run1")
+    job["robot"]["plunge_speed_mm_s"] = 4.0
+    text = render(job)
+    assert _speed(text, "V_PLUNGE") == job["limits"]["depth_rate_mm_s"]
+    assert "MoveL Offs(p_here, 0, 0, -CORR_SIGN * d_prev), V_PLUNGE, fine" in text
+
+
+@pytest.mark.parametrize("length", [10, 50, 51, 80])
+def test_log_open_error_message_fits_a_rapid_string_for_any_name(length):
+    # finding: with log_file longer than 50 characters the OpenLog ERROR handler failed with
+    # ERR_STRTOOLONG ("FSW: cannot open the log file " is 30 characters)
+    job = load_job("fig7_constant")
+    name = "x" * (length - 4) + ".csv"
+    job["robot"]["log_file"] = name
+    text = render(job)
+    handler = text.split("  PROC OpenLog()")[1].split("  ENDPROC")[0].split("  ERROR")[1]
+    tp = [ln.strip() for ln in handler.splitlines() if ln.strip().startswith("TPWrite")]
+    if 30 + length <= 80:
+        assert tp == ['TPWrite "FSW: cannot open the log file " + LOG_FILE;']
+    else:
+        assert tp == ['TPWrite "FSW: cannot open the log file";', "TPWrite LOG_FILE;"]
+
+
+def test_corrread_check_per_declared_mode():
+    # absolute: CorrRead must be the offset just written, exactly; on a robot that adds, the write
+    # that puts the tool back is the difference. incremental: the sum within CORR_TOL; on a robot
+    # that replaces, the write is the held depth's whole offset
+    absolute = render(load_job("fig7_constant"))
+    assert "IF NOT (corr_now.z = corr_ofs.z) THEN" in absolute and "CORR_TOL" not in absolute
+    assert "corr_ofs.z := CORR_SIGN * (d_prev - D0) - corr_now.z;" in absolute
+    incr = render(job_from("fig7_constant", lambda r: r.setdefault("robot", {}).update(corr_mode="incremental")))
+    assert "CONST num CORR_TOL := 0.001;" in incr
+    assert "IF NOT (Abs(corr_now.z - CORR_SIGN * (d - D0)) <= CORR_TOL) THEN" in incr
+    assert "      corr_ofs.z := CORR_SIGN * (d_prev - D0);\n" in incr
