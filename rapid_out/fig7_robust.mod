@@ -45,8 +45,8 @@ MODULE FswFig7R
   CONST num GAMMA := 2.65;  ! u = d^gamma, eq. 9
   CONST num INV_GAMMA := 0.3773585;  ! 1 / gamma, eq. 9 inverted
   CONST num D_MIN := 4.17;  ! depth limit, mm (section V)
-  CONST num D_MAX := 4.8;  ! depth limit, mm (section V)
-  CONST num DD_MAX := 0.05;  ! depth rate limit per sample, mm
+  CONST num D_MAX := 4.7999997;  ! depth limit, mm (section V)
+  CONST num DD_MAX := 0.049999997;  ! depth rate limit per sample, mm
   CONST num D0 := 4.5;  ! plunge depth at the end of the dwell, mm
   CONST num F_SCALE := 1;  ! force = F_SCALE * AInput + F_OFFSET, kN per input unit
   CONST num F_OFFSET := 0;  ! kN
@@ -59,6 +59,8 @@ MODULE FswFig7R
   CONST num PREVIEW := 0;  ! reference preview beyond r(k+1), samples
   CONST num FROZEN_N := 10;  ! guard: this many identical readings, the sensor is lost
   CONST num LATE_S := 0.05;  ! guard: a sample this late (s) counts as a trap overrun
+  CONST num Y_LOGGABLE := 1000000;  ! kN: a larger reading does not fit the log line
+  CONST num Y_UNREADABLE := -999999;  ! kN: logged for a reading not a number or not loggable
 
   ! Reference data
   CONST num REF_LEVEL := 3.7;  ! reference force, kN
@@ -107,13 +109,14 @@ MODULE FswFig7R
   VAR num limited;  ! 1 when a limit acted
   VAR num y_last;  ! last reading, for the frozen-sensor guard
   VAR num n_same;  ! readings equal to the last one, in a row
-  VAR num fault;  ! 0, or why the weld stopped: 1 sensor range, 2 sensor frozen, 3 force maximum
+  VAR num fault;  ! 0, or why the weld stopped: 1 sensor range, 2 sensor frozen, 3 force maximum, 4 path correction
   VAR num overruns;  ! samples that started more than LATE_S late
 
   ! Interrupt, path correction, log file
   VAR intnum ir_sample;
   VAR corrdescr cd_depth;
   VAR pos corr_ofs;
+  VAR pos corr_now;  ! CorrRead after CorrWrite
   VAR iodev log_io;
   VAR bool log_ok;  ! the log file is open
   VAR clock clk_weld;  ! time since the first ITimer, for late samples
@@ -126,7 +129,7 @@ MODULE FswFig7R
       TPWrite "FSW: no log file, the weld does not start";
       RETURN;
     ENDIF
-    ! Approach above the start point, plunge at V_PLUNGE to D0, dwell
+    ! Approach above the start point, plunge at V_PLUNGE (within the depth rate) to D0, dwell
     MoveJ Offs(P_START, 0, 0, -CORR_SIGN * APPROACH_MM), V_TRAVEL, fine, tool0 \WObj:=wobj0;
     MoveL Offs(P_START, 0, 0, CORR_SIGN * D0), V_PLUNGE, fine, tool0 \WObj:=wobj0;
     WaitTime DWELL_S;
@@ -141,8 +144,10 @@ MODULE FswFig7R
     ! (a guard in the TRAP ends this motion early with ClearPath)
     MoveL Offs(P_END, 0, 0, CORR_SIGN * D0), V_WELD, fine, tool0 \WObj:=wobj0 \Corr;
     IDelete ir_sample;
-    ! Retract straight up from where the tool is, close the log, correction off
+    ! Retract straight up from where the tool is: out of the plate at V_PLUNGE
+    ! (within the depth rate), then to the approach height; close the log, correction off
     p_here := CRobT(\Tool:=tool0 \WObj:=wobj0);
+    MoveL Offs(p_here, 0, 0, -CORR_SIGN * d_prev), V_PLUNGE, fine, tool0 \WObj:=wobj0;
     MoveL Offs(p_here, 0, 0, -CORR_SIGN * (APPROACH_MM + d_prev)), V_RETRACT, fine, tool0 \WObj:=wobj0;
     IF log_ok Close log_io;
     CorrDiscon cd_depth;
@@ -221,8 +226,10 @@ MODULE FswFig7R
       TPWrite "FSW: force sensor out of range at sample " + NumToStr(k, 0);
     CASE 2:
       TPWrite "FSW: force sensor frozen at sample " + NumToStr(k, 0);
-    DEFAULT:
+    CASE 3:
       TPWrite "FSW: force above maximum at sample " + NumToStr(k, 0);
+    DEFAULT:
+      TPWrite "FSW: path correction mismatch at sample " + NumToStr(k, 0);
     ENDTEST
     StopMove;
     ClearPath;
@@ -246,8 +253,11 @@ MODULE FswFig7R
     ! Measured force, kN: scaled analog input (eq. 2)
     y := F_SCALE * AInput(aiFswForce) + F_OFFSET;
     ! Guards: sensor range, force maximum, frozen sensor; then hold and stop
-    IF y < SENSOR_MIN OR y > SENSOR_MAX THEN
+    ! (written "not inside the range" so that a NaN reading trips it)
+    IF NOT (y >= SENSOR_MIN AND y <= SENSOR_MAX) THEN
       fault := 1;
+      ! a reading that is not a number, or too large for the log line, is logged as Y_UNREADABLE
+      IF NOT (Abs(y) < Y_LOGGABLE) y := Y_UNREADABLE;
     ELSEIF y > F_ABORT THEN
       fault := 3;
     ELSE
@@ -316,6 +326,18 @@ MODULE FswFig7R
     ! Depth to the robot: path correction along z (absolute CorrWrite)
     corr_ofs.z := CORR_SIGN * (d - D0);
     CorrWrite cd_depth, corr_ofs;
+    ! Path correction check: whether CorrWrite replaces or adds to the offset is not
+    ! documented; CorrRead (the total correction of the connected generators) must be
+    ! the offset just written, exactly. On a robot that adds, put the tool back at the
+    ! last depth within this sample and stop (fault 4)
+    corr_now := CorrRead();
+    IF NOT (corr_now.z = corr_ofs.z) THEN
+      fault := 4;
+      corr_ofs.z := CORR_SIGN * (d_prev - D0) - corr_now.z;
+      CorrWrite cd_depth, corr_ofs;
+      FaultStop;
+      RETURN;
+    ENDIF
     ! Histories: u(k-1) .. u(k-2-nd), e1, e, depth
     FOR i FROM ND2 TO 2 STEP -1 DO
       j := i - 1;
