@@ -28,6 +28,7 @@ from generator.logs import LogError, parse_log
 from generator.render import (
     CORR_TOL_MM, LOG_DECIMALS, REPO_ROOT, STEPTEST_COLUMNS, plunge_speed_mm_s, steptest_schedule,
 )
+from generator import envelope as safety_envelope
 from reference.cell import AXES, Actuator, FaultySensor, RecordedForce, cell_program, run_cell
 from reference.controller import (
     FAULT_CORR_MISMATCH, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, LOG_COLUMNS, Y_LOGGABLE_KN,
@@ -406,12 +407,12 @@ class Envelope:
 
 
 def envelope(job: Job) -> Envelope:
-    """The envelope's numbers from the job (generator/envelope.py states the same at load)."""
-    lim, r = job["limits"], job["robot"]
-    axis = AXES[r["corr_axis"]]
-    T = _T(job)
-    return Envelope(lim["depth_min_mm"], lim["depth_max_mm"], lim["depth_rate_mm_s"] * T, lim["depth_rate_mm_s"],
-                    T, float(r["start_mm"][axis]), axis, r["corr_axis"], r["corr_sign"])
+    """verify's view of the job's safety envelope (generator/envelope.py states it once): depths
+    along the plate's inward normal, whatever axis the job corrects along."""
+    env = safety_envelope.for_job(job)
+    axis = next(i for i, c in enumerate(env.into_plate) if c)
+    return Envelope(env.depth_min_mm, env.depth_max_mm, env.depth_step_max_mm, env.depth_rate_mm_s, env.T_s,
+                    env.plate_z_mm if axis == 2 else env.start_mm[axis], axis, "xyz"[axis], int(env.into_plate[axis]))
 
 
 #: float32 rounding of a depth (ulp 4.8e-7 at 4.8 mm) through the offset the module writes, mm

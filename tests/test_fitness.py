@@ -208,6 +208,7 @@ def test_envelope_numbers_come_from_the_job():
     raw["limits"] = {"depth_min_mm": 4.3, "depth_max_mm": 4.7, "depth_rate_mm_s": 0.2}
     raw["robot"]["start_mm"] = [0.0, 0.0, 12.5]
     raw["robot"]["end_mm"] = [200.0, 0.0, 12.5]
+    raw["robot"]["plunge_speed_mm_s"] = 0.2  # the envelope: a plunge no faster than the depth rate
     from generator.job import validate
 
     env = V.envelope(validate(raw, JOBS / "fig7_constant.toml"))
