@@ -15,7 +15,7 @@ from pathlib import Path
 
 BENCH_MOD = r"""
 MODULE Bench
-  CONST num Ts := 0.01;
+  CONST num Ts := 0.1;   ! the cyclic ITimer minimum
   VAR num a{3} := [1, -1.6, 0.64];
   VAR num b{3} := [0.02, 0.03, 0.01];
   VAR num u{3};
@@ -131,7 +131,8 @@ def main(n: int = 20000) -> float:
                   if ln.strip() and not ln.strip().startswith(("ELSE", "ENDIF")))
     with tempfile.TemporaryDirectory() as d:
         hooks = Hooks(analog_input=lambda name, t: 405.0 + (t % 1.0))
-        vc = VirtualController(prog, files_dir=Path(d), signals={"ai_force": "ai"}, hooks=hooks)
+        vc = VirtualController(prog, files_dir=Path(d), signals={"ai_force": "ai"}, hooks=hooks,
+                               max_time_s=n * 0.1 + 10.0)
         t0 = time.perf_counter()
         res = vc.run()
         dt = time.perf_counter() - t0

@@ -22,7 +22,13 @@ from . import runtime as RT
 from .errors import ERRNUM, RapidSemanticError, UnsupportedConstruct
 from .rtypes import (ATOMIC, FIELD_INDEX, OPAQUE, PREDEFINED, PREDEFINED_CONST,
                      RECORDS, SIGNALS, ArrT, canon, default_code, is_flat_record, is_num,
-                     is_record, known_type)
+                     is_record, known_type, value_count)
+
+# Bounds (DESIGN.md, Bounds). Data: scalar values (an array of records counts every component).
+# Local data are allocated per call and calls nest up to the recursion limit, hence the
+# smaller bound; the controller's own limits are memory sizes, not verified here.
+MAX_MODULE_VALUES = 1_000_000
+MAX_LOCAL_VALUES = 10_000
 
 
 
@@ -191,6 +197,7 @@ class _Ctx:
         self.boxed: set = set()           # lower names of scalar locals/params to box
         self.modified: set = set()        # lower names of params assigned / passed by ref
         self.handler_assigned: set = set()
+        self.local_values = 0             # scalar values of the local data (bounded)
 
     def lookup(self, key: str) -> Optional[Sym]:
         for sc in reversed(self.scopes):
@@ -217,6 +224,7 @@ class Compiler:
         self.ixmaps: set = set()
         self._const_ns = dict(RT.BASE_NS)
         self.builtins = _builtins()
+        self.module_values = 0   # scalar values of the module data (bounded)
 
     # ------------------------------------------------------------ errors
     def err(self, node, msg, cls=RapidSemanticError):
@@ -305,7 +313,15 @@ class Compiler:
             src_lines.append("    " * ind + text)
             linemap.append(rl)
         source = "\n".join(src_lines) + "\n"
-        code = compile(source, f"<rapid {self.fn}>", "exec")
+        try:
+            code = compile(source, f"<rapid {self.fn}>", "exec")
+        except (SyntaxError, RecursionError, MemoryError) as exc:
+            # A backstop: the parser's nesting bounds keep the generated Python inside CPython's
+            # static limits (nested blocks, indentation, brackets); name the RAPID line anyway.
+            pyline = getattr(exc, "lineno", None) or 0
+            rline = linemap[pyline - 1] if 1 <= pyline <= len(linemap) else m.line
+            raise RapidSemanticError(self.fn, rline, 1, "nesting too deep: the statement is too"
+                                                        " complex for this interpreter") from None
         traps = {k: s.name for k, s in self.routines.items() if s.kind == "TRAP"}
         return Program(self.fn, m, source, code, linemap, self.routines, traps,
                        self.signal_refs, self.target)
@@ -340,7 +356,22 @@ class Compiler:
             self.err(d, "CONST data needs a value")
         if d.init is not None and t in OPAQUE:
             self.err(d.init, f"{t} data cannot have an initial value")
-        return ArrT(t, tuple(dims)) if dims else t
+        t = ArrT(t, tuple(dims)) if dims else t
+        self._count_values(ctx, d, t)
+        return t
+
+    def _count_values(self, ctx, d: A.DataDecl, t):
+        """Bound the memory a program's data take: module data and one routine's local data
+        each hold at most a documented number of scalar values (DESIGN.md, Bounds)."""
+        n = value_count(t)
+        if ctx.routine is None:
+            self.module_values += n
+            total, cap, where = self.module_values, MAX_MODULE_VALUES, "the module data"
+        else:
+            ctx.local_values += n
+            total, cap, where = ctx.local_values, MAX_LOCAL_VALUES, f"the local data of {ctx.routine.name}"
+        if total > cap:
+            self.err(d, f"'{d.name}' holds {n} values: {where} may hold at most {cap} values")
 
     def _init_code(self, ctx, d: A.DataDecl, t) -> CE:
         if d.init is None:
@@ -792,18 +823,38 @@ class Compiler:
                 em.emit(ind, "else:", line)
                 self.block(ctx, orelse, em, ind + 1)
             return
-        (c, body), rest = branches[0], branches[1:]
-        t = self.cond_value(ctx, c, em, ind, c.line)
-        em.emit(ind, f"if {t} is _SKIP:", c.line)
-        em.emit(ind + 1, "pass", c.line)
-        em.emit(ind, f"elif {t}:", c.line)
-        self.block(ctx, body, em, ind + 1)
-        if rest or orelse is not None:
-            em.emit(ind, "else:", line)
-            if rest:
-                self.if_stmt(ctx, rest, orelse, em, ind + 1, line)
-            else:
+        if len(branches) == 1:
+            (c, body), = branches
+            t = self.cond_value(ctx, c, em, ind, c.line)
+            em.emit(ind, f"if {t} is _SKIP:", c.line)
+            em.emit(ind + 1, "pass", c.line)
+            em.emit(ind, f"elif {t}:", c.line)
+            self.block(ctx, body, em, ind + 1)
+            if orelse is not None:
+                em.emit(ind, "else:", line)
                 self.block(ctx, orelse, em, ind + 1)
+            return
+        # ELSEIF chain: the conditions pick a branch number first (0: none yet, -1: a condition
+        # skipped by TRYNEXT ends the IF), then one flat if/elif runs it. Nesting each ELSEIF in
+        # the previous one's else: would make the Python indentation grow with the chain length.
+        sel = ctx.new_tmp("_sel")
+        em.emit(ind, f"{sel} = 0", line)
+        for i, (c, _) in enumerate(branches):
+            cind = ind
+            if i:
+                em.emit(ind, f"if {sel} == 0:", c.line)
+                cind = ind + 1
+            t = self.cond_value(ctx, c, em, cind, c.line)
+            em.emit(cind, f"if {t} is _SKIP:", c.line)
+            em.emit(cind + 1, f"{sel} = -1", c.line)
+            em.emit(cind, f"elif {t}:", c.line)
+            em.emit(cind + 1, f"{sel} = {i + 1}", c.line)
+        for i, (c, body) in enumerate(branches):
+            em.emit(ind, f"{'if' if i == 0 else 'elif'} {sel} == {i + 1}:", c.line)
+            self.block(ctx, body, em, ind + 1)
+        if orelse is not None:
+            em.emit(ind, f"elif {sel} == 0:", line)
+            self.block(ctx, orelse, em, ind + 1)
 
     def while_stmt(self, ctx, s: A.While, em, ind):
         if not ctx.has_handler or ctx.in_handler:
@@ -1462,6 +1513,10 @@ def compile_module(module: A.Module, filename: str, target: str = "irc5",
     if target not in ("irc5", "s4c"):
         raise ValueError(f"target must be 'irc5' or 's4c', not {target!r}")
     c = Compiler(module, filename, target, short_circuit, count_statements)
-    p = c.compile()
+    try:
+        p = c.compile()
+    except RecursionError:  # a backstop: the parser's nesting bounds keep programs below this
+        raise RapidSemanticError(filename, module.line, module.col,
+                                 "nesting too deep: the module is too complex for this interpreter") from None
     p.settings = {"short_circuit": short_circuit}
     return p

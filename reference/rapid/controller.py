@@ -23,9 +23,13 @@ from __future__ import annotations
 
 import collections
 import datetime as _dt
+import errno as errno_
 import heapq
+import io
 import math
+import os
 import pathlib
+import stat
 from dataclasses import dataclass, field
 from typing import Callable, Optional
 
@@ -36,6 +40,11 @@ from .errors import (FatalError, RapidRuntimeError, RapidSemanticError, StopProg
 from .rtypes import PREDEFINED, copy_value
 
 _p, _u = RT._p, RT._u
+
+# Bounds of one run (settings of VirtualController; see DESIGN.md "Bounds").
+MAX_WRITE_BYTES = 64 * 1024 * 1024   # bytes written to files in one run, all files together
+ITIMER_MIN_CYCLIC_S = 0.1            # ITimer period minimum, cyclic (ABB's ITimer page; unverified)
+ITIMER_MIN_SINGLE_S = 0.01           # ITimer \Single / \SingleSafe minimum (same source; unverified)
 _SIGNAL_KINDS = {"ai": "signalai", "ao": "signalao", "di": "signaldi", "do": "signaldo"}
 
 
@@ -129,7 +138,9 @@ class VirtualController:
                  clock_resolution_s: float = 0.001, open_default_mode: str = "append",
                  max_statements_without_wait: int = 20_000_000,
                  start_datetime: _dt.datetime = _dt.datetime(2000, 1, 1),
-                 trap_time_advances_clock: bool = False):
+                 trap_time_advances_clock: bool = False, max_write_bytes: int = MAX_WRITE_BYTES,
+                 itimer_min_cyclic_s: float = ITIMER_MIN_CYCLIC_S,
+                 itimer_min_single_s: float = ITIMER_MIN_SINGLE_S):
         self.prog = prog
         self.files_dir = pathlib.Path(files_dir) if files_dir is not None else None
         self.hooks = hooks or Hooks()
@@ -155,6 +166,11 @@ class VirtualController:
         self.open_default = open_default_mode
         self.max_stmts = int(max_statements_without_wait)
         self.start_dt = start_datetime
+        # Writing more than this stops the run ("device full"): a write loop cannot fill the disk.
+        self.max_write_bytes = int(max_write_bytes)
+        # The controller refuses shorter ITimer periods; the minimum is a setting because the
+        # values are recalled from ABB's ITimer page, not verified here.
+        self.itimer_min_us = (int(round(itimer_min_cyclic_s * 1e6)), int(round(itimer_min_single_s * 1e6)))
         self.signals = {}
         for name, kind in (signals or {}).items():
             k = kind.lower()
@@ -252,8 +268,9 @@ class VirtualController:
         self.path_corr = False      # last/current motion uses \Corr
         self.corrs: list[CorrDescr] = []
         self.open_devs: list[IODev] = []
-        self.files_written: dict[str, object] = {}
+        self.files_written: dict[str, object] = {}   # name -> text read back at close (None: memory)
         self.memfiles: dict[str, list] = {}
+        self.write_left = self.max_write_bytes
         self.sig_values: dict[str, float] = {}
 
     def _line_of(self, exc) -> int:
@@ -302,9 +319,9 @@ class VirtualController:
         if t_end > self.max_us:
             self.now = self.max_us
             raise StopProgram("max_time")
-        if t_end > self.now:
+        if t_end > self.now:  # a wait of zero (WaitTime 0) does not reset the busy-loop guard
             self.now = t_end
-        ns["_nstlim"] = ns["_nst"] + self.max_stmts
+            ns["_nstlim"] = ns["_nst"] + self.max_stmts
 
     def _drain(self):
         while self.queue and self.enabled and not self.in_trap:
@@ -358,6 +375,13 @@ class VirtualController:
             raise run_error("ERR_ARGVALERR", "negative time")
         self._advance_to(self.now + dur_us)
 
+    @staticmethod
+    def _us(seconds: float, what: str) -> int:
+        """A duration in whole microseconds; NaN (inf - inf) is an argument error, not a crash."""
+        if seconds != seconds:
+            raise run_error("ERR_ARGVALERR", f"{what} is not a number")
+        return int(round(seconds * 1e6))
+
     # ---------------------------------------------------------------- interrupt instructions
     def _b_connect(self, c, k, trap):
         cur = c[k]
@@ -380,9 +404,13 @@ class VirtualController:
         rec = self.ints.get(n)
         if rec is None:   # never connected: it fires into a fatal "no trap" error
             rec = self.ints[n] = _IntRec(None)
-        period = int(round(time * 1e6))
-        if period <= 0:
+        if not math.isfinite(time) or time <= 0:
             raise run_error("ERR_ARGVALERR", f"ITimer time {time:g} s")
+        period = int(round(time * 1e6))
+        least = self.itimer_min_us[1 if single else 0]
+        if period < least:
+            raise run_error("ERR_ARGVALERR", f"ITimer time {time:g} s is below the {'single' if single else 'cyclic'}"
+                                             f" minimum {least / 1e6:g} s")
         rec.gen += 1
         rec.period_us = period
         rec.single = bool(single)
@@ -428,7 +456,7 @@ class VirtualController:
             if vt <= 0:
                 raise run_error("ERR_ARGVALERR", f"speed {vt:g} mm/s")
             dur = dist / vt
-        dur_us = int(round(dur * 1e6))
+        dur_us = self._us(dur, "motion time")
         self.path_corr = corr is not RT.ABSENT
         if self.hooks.on_move is not None:
             self.hooks.on_move({
@@ -457,10 +485,10 @@ class VirtualController:
 
     def _b_moveabsj(self, jt, speed, t):
         self.path_corr = False
-        self._wait_us(self.moveabsj_us if t is RT.ABSENT else int(round(t * 1e6)))
+        self._wait_us(self.moveabsj_us if t is RT.ABSENT else self._us(t, "MoveAbsJ time"))
 
     def _b_waittime(self, t):
-        self._wait_us(int(round(t * 1e6)))
+        self._wait_us(self._us(t, "WaitTime time"))
 
     # StopMove / ClearPath / StartMove, as used in a trap to abandon the current motion.
     # Modelled (unverified against a controller): StopMove and StartMove take no time;
@@ -616,28 +644,25 @@ class VirtualController:
         name = file if file is not RT.ABSENT else rest
         if rest and file is not RT.ABSENT:
             name = rest.rstrip("/") + "/" + file
-        if not name or ".." in pathlib.PurePosixPath(name).parts:
-            raise run_error("ERR_FILEOPEN", f"bad file name {name!r}")
+        parts = _sandboxed_parts(name)
         mode = ("read" if read is not RT.ABSENT else "write" if write is not RT.ABSENT
                 else "append" if append is not RT.ABSENT else self.open_default)
         if binary is not RT.ABSENT and mode != "read":
             mode = self.open_default
         if mode == "read":
             raise run_error("ERR_FILEOPEN", "reading files is not supported")
+        name = "/".join(parts)
         if self.files_dir is None:
             dev.f = _MemFile(self.memfiles, name, mode == "append")
-        else:
-            path = self.files_dir / name
-            try:
-                dev.f = open(path, "a" if mode == "append" else "w", encoding="latin-1",
-                             newline="")
-            except OSError as e:
-                raise run_error("ERR_FILEOPEN", f"cannot open {name!r}: {e.strerror}") from None
-            self.files_written[name] = path
-        if self.files_dir is None:
             self.files_written[name] = None
+        else:
+            dev.f = _open_under(self.files_dir, parts, mode == "append", name)
         dev.name, dev.mode = name, mode
         self.open_devs.append(dev)
+
+    def _device_full(self, n: int):
+        raise FatalError("ERR_FILEACC", f"device full: writing {n} more bytes would exceed the"
+                                        f" {self.max_write_bytes} bytes one run may write (max_write_bytes)")
 
     def _b_write(self, dev: IODev, s, num, bool_, pos, orient, dnum, nonewline):
         f = dev.f
@@ -647,8 +672,17 @@ class VirtualController:
         text = s if num is RT.ABSENT and bool_ is RT.ABSENT and pos is RT.ABSENT and \
             orient is RT.ABSENT and dnum is RT.ABSENT else \
             s + self._fmt_opt(num, bool_, pos, orient, dnum)
+        if nonewline is RT.ABSENT:
+            text += "\n"
+        self._write(f, text)
+
+    def _write(self, f, text: str):
+        n = len(text)   # latin-1: one byte per character
+        if n > self.write_left:
+            self._device_full(n)
+        self.write_left -= n
         try:
-            f.write(text if nonewline is not RT.ABSENT else text + "\n")
+            f.write(text)
         except (OSError, UnicodeError) as e:
             raise run_error("ERR_FILEACC", f"write failed: {e}") from None
 
@@ -658,10 +692,7 @@ class VirtualController:
         if f is None:
             raise run_error("ERR_FILEACC", "write to an iodev that is not open")
         self.io_count += 1
-        try:
-            f.write(s + "\n")
-        except (OSError, UnicodeError) as e:
-            raise run_error("ERR_FILEACC", f"write failed: {e}") from None
+        self._write(f, s + "\n")
 
     def _b_write_s_nonl(self, dev: IODev, s):
         """Write dev, s \\NoNewLine."""
@@ -669,25 +700,37 @@ class VirtualController:
         if f is None:
             raise run_error("ERR_FILEACC", "write to an iodev that is not open")
         self.io_count += 1
-        try:
-            f.write(s)
-        except (OSError, UnicodeError) as e:
-            raise run_error("ERR_FILEACC", f"write failed: {e}") from None
+        self._write(f, s)
 
     def _b_close(self, dev: IODev):
         self.io_count += 1
         if dev.f is not None:
             try:
-                dev.f.close()
+                self._close_file(dev)
             finally:
                 dev.f = None
                 if dev in self.open_devs:
                     self.open_devs.remove(dev)
 
+    def _close_file(self, dev: IODev):
+        """Close an iodev; a disk file's text is read back through the open descriptor (never
+        by name again, so a link put in its place later is not followed)."""
+        f = dev.f
+        if isinstance(f, _MemFile):
+            return
+        try:
+            f.flush()
+            f.seek(0)
+            self.files_written[dev.name] = f.read(self.max_write_bytes + 1)[:self.max_write_bytes]
+        except (OSError, UnicodeError, ValueError):
+            self.files_written[dev.name] = ""
+        finally:
+            f.close()
+
     def _close_all(self):
         for d in list(getattr(self, "open_devs", [])):
             try:
-                d.f.close()
+                self._close_file(d)
             except Exception:
                 pass
             d.f = None
@@ -695,14 +738,8 @@ class VirtualController:
 
     def _file_texts(self) -> dict:
         out = {}
-        for name, path in self.files_written.items():
-            if path is None:
-                out[name] = "".join(self.memfiles.get(name, []))
-            else:
-                try:
-                    out[name] = pathlib.Path(path).read_text(encoding="latin-1")
-                except OSError:
-                    out[name] = ""
+        for name, text in self.files_written.items():
+            out[name] = "".join(self.memfiles.get(name, [])) if text is None else text
         return out
 
     # ================================================================ clocks and dates
@@ -732,6 +769,82 @@ class VirtualController:
     def _b_cdate(self):
         t = self.start_dt + _dt.timedelta(microseconds=self.now)
         return t.strftime("%Y-%m-%d")
+
+
+def _sandboxed_parts(name: str) -> list:
+    """The components of a file name under the file device's root; ERR_FILEOPEN for a name
+    that could leave it (absolute, ``..``) or that no file system accepts (NUL, empty)."""
+    if not name:
+        raise run_error("ERR_FILEOPEN", "empty file name")
+    if name.startswith("/"):
+        raise run_error("ERR_FILEOPEN", f"absolute file name {name!r}: files stay under the file device's folder")
+    if "\0" in name:
+        raise run_error("ERR_FILEOPEN", f"file name {name!r} contains a NUL character")
+    parts = [c for c in name.split("/") if c not in ("", ".")]
+    if ".." in parts:
+        raise run_error("ERR_FILEOPEN", f"file name {name!r} has a '..' component: files stay under the"
+                                        f" file device's folder")
+    if not parts:
+        raise run_error("ERR_FILEOPEN", f"bad file name {name!r}")
+    return parts
+
+
+_DIR_FLAGS = os.O_RDONLY | getattr(os, "O_DIRECTORY", 0) | getattr(os, "O_CLOEXEC", 0)
+_NOFOLLOW = getattr(os, "O_NOFOLLOW", 0)
+
+
+def _open_under(root: pathlib.Path, parts: list, append: bool, name: str):
+    """Open root/parts... for writing without following any symbolic link below root: each
+    folder is opened relative to its parent's descriptor with O_NOFOLLOW, so a link created
+    between a check and the open cannot redirect it. The root itself is the user's choice
+    and may be a link. Only a regular file with one name (no hard link) is written."""
+    def refuse(why):
+        return run_error("ERR_FILEOPEN", f"cannot open {name!r}: {why}")
+
+    def why(e: OSError, comp: str) -> str:
+        if e.errno in (errno_.ELOOP, errno_.EMLINK) or (e.errno == errno_.ENOTDIR and _is_link(dfd, comp)):
+            return f"{comp!r} is a symbolic link (links under the files folder are refused)"
+        return e.strerror or str(e)
+
+    try:
+        dfd = os.open(root, _DIR_FLAGS)
+    except OSError as e:
+        raise refuse(f"the files folder: {e.strerror}") from None
+    try:
+        for comp in parts[:-1]:
+            try:
+                nfd = os.open(comp, _DIR_FLAGS | _NOFOLLOW, dir_fd=dfd)
+            except OSError as e:
+                raise refuse(why(e, comp)) from None
+            os.close(dfd)
+            dfd = nfd
+        flags = (os.O_RDWR | os.O_CREAT | _NOFOLLOW | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0)
+                 | (os.O_APPEND if append else 0))
+        try:
+            fd = os.open(parts[-1], flags, 0o666, dir_fd=dfd)
+        except OSError as e:
+            raise refuse(why(e, parts[-1])) from None
+    finally:
+        os.close(dfd)
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise refuse("not a regular file")
+        if st.st_nlink > 1:
+            raise refuse("the file has another name (a hard link)")
+        if not append:
+            os.ftruncate(fd, 0)
+        return io.open(fd, "a+" if append else "w+", encoding="latin-1", newline="")
+    except BaseException:
+        os.close(fd)
+        raise
+
+
+def _is_link(dfd: int, comp: str) -> bool:
+    try:
+        return stat.S_ISLNK(os.lstat(comp, dir_fd=dfd).st_mode)
+    except OSError:
+        return False
 
 
 def _apply_pose(pose, p):

@@ -76,6 +76,7 @@ def parse_module(text: str, filename: str = "<rapid>", strict_precedence: bool =
             line, col = tok.line, tok.column
         raise RapidSyntaxError(filename, line, col,
                                f"unexpected {_found(tok)}, expected {_expected(e.expected)}") from None
+    _check_nesting(tree, filename)
     b = _Builder(filename, strict_precedence)
     try:
         mod = b.transform(tree)
@@ -85,6 +86,40 @@ def parse_module(text: str, filename: str = "<rapid>", strict_precedence: bool =
         raise
     mod.filename = filename
     return mod
+
+
+# Bounds (DESIGN.md, Bounds): the compiled Python must stay within CPython's static limits
+# (20 nested blocks, 100 indentation levels, 200 nested brackets) and the recursion limit.
+MAX_STATEMENT_NESTING = 16   # IF / WHILE / FOR / TEST inside each other
+MAX_EXPRESSION_NESTING = 32  # operators, parentheses, calls, indexes, components, aggregates
+_COMPOUND = frozenset({"if_stmt", "compact_if", "while_stmt", "for_stmt", "test_stmt"})
+_OPERATORS = frozenset({"or_", "xor_", "and_", "rel", "add", "mul", "idiv", "imod", "signed",
+                        "not_", "field", "index", "fcall", "aggregate", "paren", "target_field",
+                        "target_index"})
+
+
+def _check_nesting(tree, filename: str) -> None:
+    """Refuse statements or expressions nested beyond the documented maxima, walking the parse
+    tree without recursion (the tree transformer recurses once per level)."""
+    stack = [(tree, 0, 0)]
+    while stack:
+        node, n_stmt, n_expr = stack.pop()
+        data = node.data
+        if data in _COMPOUND:
+            n_stmt, n_expr = n_stmt + 1, 0
+            if n_stmt > MAX_STATEMENT_NESTING:
+                raise RapidSyntaxError(filename, node.meta.line, node.meta.column,
+                                       f"nesting too deep: more than {MAX_STATEMENT_NESTING} levels of"
+                                       f" IF/WHILE/FOR/TEST")
+        elif data in _OPERATORS:
+            n_expr += 1
+            if n_expr > MAX_EXPRESSION_NESTING:
+                raise RapidSyntaxError(filename, node.meta.line, node.meta.column,
+                                       f"nesting too deep: more than {MAX_EXPRESSION_NESTING} levels of"
+                                       f" operators, parentheses, calls or indexes in one expression")
+        for c in node.children:
+            if isinstance(c, lark.Tree):
+                stack.append((c, n_stmt, n_expr))
 
 
 def _pos(x):

@@ -96,6 +96,19 @@ def default_code(t, new_opaque: str = "_new") -> str:
     raise ValueError(t)
 
 
+def value_count(t) -> int:
+    """Scalar values (num, bool, string, opaque objects) a datum of type t holds; bounds memory."""
+    if isinstance(t, ArrT):
+        n = 1
+        for d in t.dims:
+            n *= d if d is not None else 1
+        return n * value_count(t.base)
+    t = canon(t)
+    if t in RECORDS:
+        return sum(value_count(ft) for _, ft in RECORDS[t])
+    return 1
+
+
 def copy_value(v):
     """Deep copy of a record/array value (nested lists)."""
     if isinstance(v, list):
