@@ -35,10 +35,12 @@ def register(sub) -> None:
 
 
 def _load(path: Path, target: str):
-    try:
-        text = path.read_text(encoding="latin-1")
-    except OSError as exc:
-        raise RunInputError(f"{path}: cannot read: {exc.strerror}") from None
+    from generator.files import InputFileError, read_input_text
+
+    try:  # a regular file of bounded size: a FIFO or /dev/zero is refused at once
+        text = read_input_text(path, encoding="latin-1")
+    except InputFileError as exc:
+        raise RunInputError(f"{path}: {exc}") from None
     try:
         return load_program(text, str(path), target=target)
     except RapidSyntaxError as exc:
@@ -81,7 +83,9 @@ def cmd_run(args) -> int:
         print(f"fswgen: {exc}", file=sys.stderr)
         return 1
     traps = ", ".join(f"{n} {c}" for n, c in result.traps_run.items()) or "no traps"
-    print(f"fswgen: {path}: main returned at t = {result.end_time_s:.3f} s ({result.stop_reason}); {traps};"
+    ended = {"max_time": "stopped by the time limit", "stop": "stopped by Stop", "exit": "ended by EXIT"}
+    how = ended.get(result.stop_reason, "main returned")
+    print(f"fswgen: {path}: {how} at t = {result.end_time_s:.3f} s ({result.stop_reason}); {traps};"
           f" {result.overruns} trap overrun(s)", file=sys.stderr)
     for name, text in sorted(result.files.items()):
         where = files_dir / name if files_dir else "memory only; --files DIR keeps it"
@@ -94,6 +98,10 @@ def cmd_run(args) -> int:
         else:
             print("fswgen: --plot: nothing plotted (it plots a weld module's log; for step tests see"
                   " fswgen identify --plot)", file=sys.stderr)
+    if result.stop_reason == "max_time":  # cut off, not finished: the run did not do its job
+        print(f"fswgen: {path}: stopped by the time limit at t = {result.end_time_s:.3f} s: main did not return",
+              file=sys.stderr)
+        return 1
     return 0
 
 

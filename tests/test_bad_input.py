@@ -325,9 +325,11 @@ def test_bad_rapid_verify_refused(data, needles, tmp_path):
 
 @pytest.mark.parametrize("command", ["run", "verify"])
 def test_rapid_missing_or_a_directory(command, tmp_path):
-    refused(cli(command, "none.mod", cwd=tmp_path), "fswgen: none.mod: cannot read", "No such file")
+    # run reads through generator.files.read_input_text, whose wording is lower case
+    missing, directory = ("no such file", "a directory, not a file") if command == "run" else ("No such file", "Is a directory")
+    refused(cli(command, "none.mod", cwd=tmp_path), "fswgen: none.mod: cannot read", missing)
     (tmp_path / "d.mod").mkdir()
-    refused(cli(command, "d.mod", cwd=tmp_path), "fswgen: d.mod: cannot read", "Is a directory")
+    refused(cli(command, "d.mod", cwd=tmp_path), "fswgen: d.mod: cannot read", directory)
 
 
 def test_run_files_folder_that_is_a_file(tmp_path):

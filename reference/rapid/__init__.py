@@ -9,7 +9,10 @@ hooks for inputs, outputs, path corrections and traps.
 """
 from __future__ import annotations
 
+import errno
+import os
 import pathlib
+import stat
 from typing import Optional
 
 from .ast import Module
@@ -43,6 +46,23 @@ def run_file(path, files_dir=None, signals: Optional[dict] = None, hooks: Option
              target: str = "irc5", **vc_settings) -> RunResult:
     """Load the module in ``path`` and run its ``main``."""
     path = pathlib.Path(path)
-    prog = load_program(path.read_text(encoding="latin-1"), str(path), target)
+    prog = load_program(read_module_text(path), str(path), target)
     return VirtualController(prog, files_dir=files_dir, signals=signals or {}, hooks=hooks,
                              **vc_settings).run()
+
+
+MAX_MODULE_BYTES = 16 * 1024 * 1024
+
+
+def read_module_text(path, max_bytes: int = MAX_MODULE_BYTES) -> str:
+    """The text of a module file; OSError for anything but a regular file of at most max_bytes
+    (a FIFO is not waited on, /dev/zero is not read)."""
+    fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+    with os.fdopen(fd, "rb") as f:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise OSError(errno.EINVAL, "not a regular file", str(path))
+        data = f.read(max_bytes + 1)
+        if len(data) > max_bytes:
+            raise OSError(errno.EFBIG, f"larger than {max_bytes} bytes", str(path))
+    return data.decode("latin-1")
