@@ -11,7 +11,7 @@ import json
 import sys
 from pathlib import Path
 
-from generator import __version__, generate, identify, replay, robustness, runcmd
+from generator import __version__, generate, identify, replay, review, robustness, runcmd
 from generator.files import OutputPathError, check_output_dir, check_output_file
 from generator.job import JobError, load_job
 from generator.logs import LogError
@@ -153,20 +153,20 @@ def cmd_design(args) -> int:
     return 0 if not args.robust or rep["robust"]["pass"] else 1
 
 
-def cmd_simulate(args) -> int:
+def simulate_run(job, seconds: float | None = None, seed: int | None = None, preview: int | None = None):
+    """(metrics, trace) of `fswgen simulate`: the reference closed loop on the job's plant (also fswgen review's)."""
     from generator import config
     from reference.simulate import closed_loop, trace_metrics
 
-    job = load_job(args.job)
-    if args.seconds is not None and not (0 < args.seconds <= 3600):
-        raise UsageError(f"--seconds: must be in (0, 3600], got {args.seconds:g}")
-    ctrl = config.controller(job, preview_samples=args.preview)
-    plant = config.plant(job, seed=args.seed)
-    n = config.samples(job, args.seconds)
+    if seconds is not None and not (0 < seconds <= 3600):
+        raise UsageError(f"--seconds: must be in (0, 3600], got {seconds:g}")
+    ctrl = config.controller(job, preview_samples=preview)
+    plant = config.plant(job, seed=seed)
+    n = config.samples(job, seconds)
     if n < 1:  # fewer than one sample: nothing to simulate or measure
         T_s = job["model"]["T_s"]
-        if args.seconds is not None:
-            raise UsageError(f"--seconds: {args.seconds:g} s is less than one sample (T_s = {T_s:g} s)")
+        if seconds is not None:
+            raise UsageError(f"--seconds: {seconds:g} s is less than one sample (T_s = {T_s:g} s)")
         raise JobError(job.path, "plant.seconds", f"{job['plant']['seconds']:g} s is less than one sample (T_s = {T_s:g} s)")
     trace = closed_loop(ctrl, plant, n)
     metrics = trace_metrics(trace, ctrl.params)
@@ -177,6 +177,12 @@ def cmd_simulate(args) -> int:
     metrics["job"] = job.display_path
     metrics["preview_samples"] = ctrl.params.preview_samples
     metrics["seed"] = plant.seed
+    return metrics, trace
+
+
+def cmd_simulate(args) -> int:
+    job = load_job(args.job)
+    metrics, trace = simulate_run(job, args.seconds, args.seed, args.preview)
     if args.trace:
         _write_trace(Path(args.trace), trace)
     if args.plot:
@@ -248,6 +254,7 @@ def build_parser() -> argparse.ArgumentParser:
     identify.register(sub)
     replay.register(sub)
     robustness.register(sub)
+    review.register(sub)
     return p
 
 
@@ -282,6 +289,7 @@ OUTPUTS = {
     "robustness": {"plot": "file"},
     "identify": {"out": "file", "plot": "folder"},
     "generate": {"out": "folder"},
+    "review": {"plot": "folder"},
 }
 
 
