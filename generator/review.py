@@ -612,14 +612,15 @@ def markdown(rep: dict) -> str:
         out.append(f"| `{e['name']}` | {'changed' if e['module_changed'] else 'unchanged'} | {rob} |"
                    f" {e['verify'] or '-'} | {mark}{_md(e['verdict'])} |")
     for e in rep["jobs"]:
-        out += ["", f"### `{e['name']}`", "", f"**{_md(e['verdict'])}**", ""]
+        out += ["", f"### `{e['name']}`", "", f"**{_md(e['verdict'])}**"]
+        bullets = []
         for side in ("before", "after"):
             if e["errors"][side]:
-                out += [f"- {side}: {_md(e['errors'][side])}"]
-        for f in e["gate_failures"]:
-            out.append(f"- gate: {_md(f)}")
-        for n in e["notes"]:
-            out.append(f"- note: {_md(n)}")
+                bullets.append(f"- {side}: {_md(e['errors'][side])}")
+        bullets += [f"- gate: {_md(f)}" for f in e["gate_failures"]]
+        bullets += [f"- note: {_md(n)}" for n in e["notes"]]
+        if bullets:
+            out += ["", *bullets]
         if e["changes"]:
             out += ["", "| job key | before | after |", "|---|---|---|"]
             out += [f"| `{c['key']}` | {_md(_show(c['before']))} | {_md(_show(c['after']))} |" for c in e["changes"]]
@@ -631,7 +632,7 @@ def markdown(rep: dict) -> str:
         if rows:
             seed = (e["metrics"]["after"] or e["metrics"]["before"])["seed"]
             out += ["", f"| simulated behaviour (seed {seed}) | before | after | change |", "|---|---|---|---|"]
-            out += [f"| {n} | {b} | {a} | {c} |" for n, b, a, c in rows]
+            out += [f"| {_md(n)} | {b} | {a} | {c} |" for n, b, a, c in rows]
         if e["verify"]:
             out += ["", f"verify (the new module): {e['verify']}" + ("" if e["verify"] == "ok" else f": {_md(e['verify_text'])}")]
         diff = e["module_diff"]

@@ -1,0 +1,301 @@
+"""fswgen review (issue 14): a test project in git, two commits, three kinds of change.
+
+The expected values come from independent runs of ``fswgen simulate --json`` and ``fswgen design --json``
+on the two versions of each job (written to files outside the project), not from review's own code.
+``pytest --update-golden`` rewrites tests/golden/review.md.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from generator.cli import main
+from tests.jobtoml import toml_dumps
+
+ROOT = Path(__file__).resolve().parent.parent
+GOLDEN = Path(__file__).resolve().parent / "golden" / "review.md"
+GIT_ENV = {"GIT_AUTHOR_NAME": "t", "GIT_AUTHOR_EMAIL": "t@example.org", "GIT_COMMITTER_NAME": "t",
+           "GIT_COMMITTER_EMAIL": "t@example.org", "GIT_AUTHOR_DATE": "2026-01-01T00:00:00Z",
+           "GIT_COMMITTER_DATE": "2026-01-01T00:00:00Z"}
+
+
+def job(name: str, module: str, **changes) -> dict:
+    """A short weld (20 mm of path, 5 s simulated) on eq. 16, the Fig. 7 plant noise."""
+    raw = {
+        "job": {"name": name, "module": module},
+        "process": {"v_mm_s": 2.18, "spindle_rpm": 1810, "initial_depth_mm": 4.5},
+        "filter": {"R_kN2": 0.0152},
+        "design": {"zeta": 0.9},
+        "reference": {"kind": "constant", "level_kN": 3.7},
+        "robot": {"end_mm": [20.0, 0.0, 0.0]},
+        "plant": {"seconds": 5.0, "seed": 7, "noise_std_kN": 0.12, "ripple_amplitude_kN": 0.04, "offset_kN": 0.6},
+    }
+    for key, value in changes.items():
+        section, k = key.split("__")
+        raw[section][k] = value
+    return raw
+
+
+BEFORE = {"gain": job("gain", "FswGain"), "noise": job("noise", "FswNoise"), "ref": job("ref", "FswRef")}
+AFTER = {"gain": job("gain", "FswGain", design__zeta=0.8),
+         "noise": job("noise", "FswNoise", plant__noise_std_kN=0.2),
+         "ref": job("ref", "FswRef", reference__level_kN=3.8)}
+
+
+@contextlib.contextmanager
+def cwd(path: Path):
+    old = Path.cwd()
+    os.chdir(path)
+    try:
+        yield
+    finally:
+        os.chdir(old)
+
+
+def git(repo: Path, *args: str) -> str:
+    env = dict(os.environ, **GIT_ENV)
+    return subprocess.run(["git", "-C", str(repo), *args], check=True, capture_output=True, text=True, env=env).stdout
+
+
+def write_jobs(repo: Path, jobs: dict) -> None:
+    (repo / "jobs").mkdir(exist_ok=True)
+    for name, raw in jobs.items():
+        (repo / "jobs" / f"{name}.toml").write_text(toml_dumps(raw), encoding="utf-8")
+    with cwd(repo):  # the user's workflow: generate from the project's root, commit the modules
+        assert main(["generate", *(f"jobs/{n}.toml" for n in jobs)]) == 0
+
+
+def run(capsys, *argv) -> tuple[int, str, str]:
+    capsys.readouterr()
+    rc = main(list(argv))
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+@pytest.fixture(scope="module")
+def project(tmp_path_factory):
+    """A git repository: commit 1 the three jobs and their modules, commit 2 one change in each."""
+    repo = tmp_path_factory.mktemp("project")
+    git(repo, "init", "-q")
+    write_jobs(repo, BEFORE)
+    git(repo, "add", ".")
+    git(repo, "commit", "-qm", "three jobs")
+    write_jobs(repo, AFTER)
+    git(repo, "add", ".")
+    git(repo, "commit", "-qm", "a gain, a plant-noise and a reference change")
+    return repo
+
+
+@pytest.fixture(scope="module")
+def review_json(project):
+    """`fswgen review --base HEAD~1 --head HEAD --json` in the project (in process)."""
+    import io
+    from contextlib import redirect_stdout
+
+    buf = io.StringIO()
+    with cwd(project), redirect_stdout(buf):
+        rc = main(["review", "--base", "HEAD~1", "--head", "HEAD", "--json"])
+    return rc, json.loads(buf.getvalue())
+
+
+def independent(tmp_path: Path, capsys, raw: dict, name: str) -> tuple[dict, dict, dict]:
+    """simulate --json, design --json and design --robust --json of a job file outside the project."""
+    path = tmp_path / f"{name}.toml"
+    path.write_text(toml_dumps(raw), encoding="utf-8")
+    out = []
+    for argv in (["simulate", str(path), "--json"], ["design", str(path), "--json"],
+                 ["design", str(path), "--robust", "--json"]):
+        rc, text, _ = run(capsys, *argv)
+        assert rc in (0, 1)  # design --robust exits 1: the paper's design fails the robust check
+        out.append(json.loads(text))
+    return tuple(out)
+
+
+def by_name(rep: dict) -> dict:
+    return {Path(e["name"]).stem: e for e in rep["jobs"]}
+
+
+def test_review_finds_the_three_changed_jobs(review_json):
+    rc, rep = review_json
+    assert rc == 0  # no gate configured
+    assert sorted(by_name(rep)) == ["gain", "noise", "ref"]
+    for e in rep["jobs"]:
+        for key in ("name", "module_changed", "changed_keys", "metrics", "robust", "verify", "verdict"):
+            assert key in e
+        assert e["verify"] == "ok"
+
+
+def test_plant_noise_change_is_no_module_change(review_json):
+    e = by_name(review_json[1])["noise"]
+    assert e["changed_keys"] == ["plant.noise_std_kN"]
+    assert e["module_changed"] is False and e["module_diff"] == []
+    assert e["robust"]["before"] == e["robust"]["after"]  # the design is the same
+    assert "no module change" in e["verdict"]
+    # the simulated plant did change: more sensor noise, more measured-force spread
+    assert e["metrics"]["after"]["measured_std_N"] > e["metrics"]["before"]["measured_std_N"]
+
+
+def test_reference_change_changes_the_module(review_json):
+    e = by_name(review_json[1])["ref"]
+    assert e["changed_keys"] == ["reference.level_kN"]
+    assert e["module_changed"] is True
+    assert "+  CONST num REF_LEVEL := 3.8;  ! reference force, kN" in e["module_diff"]
+    assert e["design"]["before"]["gains"] == e["design"]["after"]["gains"]
+
+
+def test_gain_change_design_and_metric_deltas(review_json, tmp_path, capsys):
+    e = by_name(review_json[1])["gain"]
+    assert e["changed_keys"] == ["design.zeta"]
+    assert e["module_changed"] is True
+    assert any(line.startswith("+  CONST num G1 := ") for line in e["module_diff"])
+    sim_b, des_b, rob_b = independent(tmp_path, capsys, BEFORE["gain"], "before")
+    sim_a, des_a, rob_a = independent(tmp_path, capsys, AFTER["gain"], "after")
+    assert des_a["gains"] != des_b["gains"]
+    for side, sim, des, rob in (("before", sim_b, des_b, rob_b), ("after", sim_a, des_a, rob_a)):
+        d = e["design"][side]
+        assert d["gains"] == des["gains"]
+        assert d["poles"] == des["closed_loop"]["poles"]
+        assert e["robust"][side]["worst_rho"] == rob["robust"]["worst"]["rho"]
+        assert e["robust"][side]["unstable"] == rob["robust"]["unstable"]
+        assert e["robust"][side]["delay_margin_s_filtered"] == rob["margins"]["filtered"]["delay_margin_s"]
+        assert e["robust"][side]["ms_filtered"] == rob["margins"]["filtered"]["ms"]
+        m = e["metrics"][side]
+        for key in ("std_N", "mae_kN", "max_abs_err_kN", "at_limit_fraction", "samples"):
+            assert m[key] == sim[key], key
+        assert m["measured_std_N"] == sim["measured"]["std_N"]
+    for key in ("std_N", "mae_kN"):
+        pct = (sim_a[key] - sim_b[key]) / sim_b[key] * 100.0
+        assert e["metrics"]["change_pct"][key] == pytest.approx(pct, rel=1e-12)
+    # zeta 0.9 -> 0.8 makes the paper's design less robust (README: 26 -> 30 unstable on eq. 16 and Table 2)
+    assert (e["robust"]["before"]["unstable"], e["robust"]["after"]["unstable"]) == (26, 30)
+    assert "worst rho 1.2421 -> 1.2669" in e["verdict"]
+
+
+def table_rows(markdown: str) -> list[list[list[str]]]:
+    """The markdown tables: each a list of rows of cells (header first, the |---| line checked and dropped)."""
+    tables, current, separator = [], None, False
+    for line in markdown.splitlines():
+        if line.startswith("|"):
+            assert line.endswith("|"), line
+            cells = [c.strip() for c in line.strip("|").replace("\\|", "\0").split("|")]
+            cells = [c.replace("\0", "|") for c in cells]
+            if current is None:
+                current, separator = [cells], False
+            elif not separator:
+                assert all(set(c) == {"-"} for c in cells) and len(cells) == len(current[0]), line
+                separator = True
+            else:
+                assert len(cells) == len(current[0]), line
+                current.append(cells)
+        elif current is not None:
+            tables.append(current)
+            current = None
+    if current is not None:
+        tables.append(current)
+    return tables
+
+
+def test_markdown_matches_golden_and_is_tables(project, capsys, request):
+    with cwd(project):
+        rc, out, _ = run(capsys, "review", "--base", "HEAD~1", "--head", "HEAD", "--markdown")
+    assert rc == 0
+    assert "\x1b" not in out
+    if request.config.getoption("--update-golden"):
+        GOLDEN.parent.mkdir(exist_ok=True)
+        GOLDEN.write_text(out, encoding="utf-8")
+    assert out == GOLDEN.read_text(encoding="utf-8")
+    tables = table_rows(out)
+    summary = tables[0]
+    assert summary[0] == ["job", "module", "robust (after)", "verify", "verdict"]
+    modules = {row[0].strip("`"): row[1] for row in summary[1:]}
+    assert modules == {"jobs/gain.toml": "changed", "jobs/noise.toml": "unchanged", "jobs/ref.toml": "changed"}
+    keys = [t for t in tables if t[0] == ["job key", "before", "after"]]
+    assert [t[1:] for t in keys] == [[["`design.zeta`", "0.9", "0.8"]], [["`plant.noise_std_kN`", "0.12", "0.2"]],
+                                     [["`reference.level_kN`", "3.7", "3.8"]]]
+    behaviour = [t for t in tables if t[0][0].startswith("simulated behaviour")]
+    assert len(behaviour) == 3 and all(len(row) == 4 for t in behaviour for row in t)
+
+
+def test_working_tree_against_head_and_one_job(project, capsys):
+    """The default: HEAD against the working tree; a JOB argument keeps that job only."""
+    job_file = project / "jobs" / "ref.toml"
+    old = job_file.read_text(encoding="utf-8")
+    try:
+        job_file.write_text(toml_dumps(job("ref", "FswRef", reference__level_kN=3.9)), encoding="utf-8")
+        with cwd(project):
+            rc, out, _ = run(capsys, "review", "--json")
+            rep = json.loads(out)
+            assert rc == 0 and rep["base"] == "HEAD" and rep["head"] == "working tree"
+            e = by_name(rep)["ref"]
+            # the working tree's module was not regenerated: review renders the job and says so
+            assert e["module_changed"] is True
+            assert any("not what this job generates" in n for n in e["notes"])
+            rc, out, _ = run(capsys, "review", "--base", "HEAD~1", "jobs/noise.toml", "--json")
+            assert [Path(x["name"]).stem for x in json.loads(out)["jobs"]] == ["noise"]
+    finally:
+        job_file.write_text(old, encoding="utf-8")
+    assert git(project, "status", "--porcelain") == ""  # review wrote nothing into the project
+
+
+def test_gates_from_pyproject(project, capsys):
+    """[tool.fswgen.review]: robust = "pass" fails the paper's design (exit 1); a bad key is exit 2."""
+    py = project / "pyproject.toml"
+    try:
+        py.write_text('[tool.fswgen.review]\nrobust = "pass"\n[tool.fswgen.review.limits]\nstd_N = 1.0\n',
+                      encoding="utf-8")
+        with cwd(project):
+            rc, out, _ = run(capsys, "review", "--base", "HEAD~1", "--json")
+        assert rc == 1
+        e = by_name(json.loads(out))["gain"]
+        assert e["pass"] is False
+        assert "robust check FAILS" in e["gate_failures"]
+        assert any(f.startswith("std_N ") and "above the limit 1" in f for f in e["gate_failures"])
+        py.write_text('[tool.fswgen.review]\nrobustness = "pass"\n', encoding="utf-8")
+        with cwd(project):
+            rc, _, err = run(capsys, "review", "--base", "HEAD~1")
+        assert rc == 2
+        assert err.strip().splitlines() == [
+            "fswgen: working tree:pyproject.toml: tool.fswgen.review.robustness: unknown key"
+            " (known: robust, verify, limits, max_increase_pct)"]
+    finally:
+        py.unlink()
+
+
+def test_two_job_files_without_git(tmp_path, capsys):
+    old, new = tmp_path / "old.toml", tmp_path / "new.toml"
+    old.write_text(toml_dumps(BEFORE["gain"]), encoding="utf-8")
+    new.write_text(toml_dumps(AFTER["gain"]), encoding="utf-8")
+    with cwd(tmp_path):
+        rc, out, _ = run(capsys, "review", "old.toml", "new.toml", "--json")
+    assert rc == 0
+    (e,) = json.loads(out)["jobs"]
+    assert e["changed_keys"] == ["design.zeta"] and e["module_changed"] and e["verify"] == "ok"
+    # the file name in the header is not a change for the robot
+    assert not any("Generated by" in line for line in e["module_diff"])
+
+
+def test_bad_input_is_one_line(tmp_path, capsys):
+    (tmp_path / "a.toml").write_text("x = 1\n", encoding="utf-8")
+    with cwd(tmp_path):
+        rc, _, err = run(capsys, "review")
+        assert rc == 2 and len(err.strip().splitlines()) == 1 and "not in a git repository" in err
+        rc, _, err = run(capsys, "review", "a.toml", "b.mod")
+        assert rc == 2 and len(err.strip().splitlines()) == 1
+
+
+def test_subprocess_plot(project, tmp_path):
+    """One real process: exit code, JSON on stdout, a before/after plot per job."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    p = subprocess.run([sys.executable, "-m", "generator.cli", "review", "--base", "HEAD~1", "--head", "HEAD",
+                        "jobs/gain.toml", "--json", "--plot", str(tmp_path / "plots")],
+                       cwd=project, capture_output=True, text=True, env=env, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert [Path(e["name"]).stem for e in json.loads(p.stdout)["jobs"]] == ["gain"]
+    assert (tmp_path / "plots" / "gain.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
