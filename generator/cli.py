@@ -175,6 +175,7 @@ def simulate_run(job, seconds: float | None = None, seed: int | None = None, pre
 
         metrics["steps"] = step_metrics(trace["r_kN"], trace["F_hat_kN"], job["model"]["T_s"])
     metrics["job"] = job.display_path
+    metrics["plant_hash"] = job.simulation_hash
     metrics["preview_samples"] = ctrl.params.preview_samples
     metrics["seed"] = plant.seed
     return metrics, trace

@@ -236,6 +236,10 @@ KIND_SECTIONS = {
 KIND_DEFAULTS = {
     "steptest": {("plant", "noise_std_kN"): 0.12, ("plant", "ripple_amplitude_kN"): 0.04},
 }
+# Sections no generated module depends on: the simulated process `simulate`, `verify` and `run --job` put the
+# module against (a step test's [model] and [static] too). A change there changes no module: the module's hash
+# (header, log `# hash=`) leaves them out; Job.simulation_hash covers them.
+SIMULATION_SECTIONS = {"weld": ("plant",), "steptest": ("model", "static", "plant")}
 # Keys that are required for one kind but optional (None) for another.
 OPTIONAL_BY_KIND = {"steptest": {("process", "initial_depth_mm")}}
 
@@ -339,9 +343,18 @@ class Job:
         """All sections with defaults, unset optional keys dropped (stable for hashing)."""
         return {s: {k: v for k, v in sec.items() if v is not None} for s, sec in self.sections.items()}
 
-    def resolved_hash(self) -> str:
-        text = json.dumps(self.resolved(), sort_keys=True, separators=(",", ":"))
+    def resolved_hash(self, simulation: bool = False) -> str:
+        """The module's hash: the resolved sections the generated code depends on (not SIMULATION_SECTIONS);
+        with simulation=True the hash of those sections, the simulated process the module is checked against."""
+        sim = SIMULATION_SECTIONS[self.kind]
+        part = {s: sec for s, sec in self.resolved().items() if (s in sim) == simulation}
+        text = json.dumps(part, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    @property
+    def simulation_hash(self) -> str:
+        """Hash of the simulation-only sections ([plant]; a step test's [model], [static], [plant])."""
+        return self.resolved_hash(simulation=True)
 
 
 def find_job(name_or_path: str | Path) -> Path:

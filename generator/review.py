@@ -258,6 +258,7 @@ def behaviour(job) -> tuple[dict, object]:
     out["settled"] = None if not settle else None not in settle
     out["guard_trips"] = int(sum(1 for f in trace["fault"] if f))
     out["seed"] = sim["seed"]
+    out["plant_hash"] = sim["plant_hash"]
     return out, trace
 
 

@@ -299,3 +299,39 @@ def test_subprocess_plot(project, tmp_path):
     assert p.returncode == 0, p.stderr
     assert [Path(e["name"]).stem for e in json.loads(p.stdout)["jobs"]] == ["gain"]
     assert (tmp_path / "plots" / "gain.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_module_hash_leaves_out_the_simulated_process(tmp_path):
+    """Issue 14 item 3: [plant] (a step test's [model], [static], [plant] too) changes no module, its own hash."""
+    from generator.job import load_job, validate
+    from generator.render import render
+
+    weld = load_job("fig7_constant")
+    noisier = validate(dict(weld.resolved(), plant=dict(weld.resolved()["plant"], noise_std_kN=0.3, seed=8)),
+                       weld.path)
+    assert render(noisier) == render(weld)
+    assert noisier.source_hash == weld.source_hash and noisier.simulation_hash != weld.simulation_hash
+    gains = validate(dict(weld.resolved(), design={"zeta": 0.8}), weld.path)
+    assert gains.source_hash != weld.source_hash and gains.simulation_hash == weld.simulation_hash
+    step = load_job("steptest_run1")
+    raw = step.resolved()
+    other = validate(dict(raw, model=dict(raw["model"], a1=-0.8), static=dict(raw["static"], C=0.06),
+                          plant=dict(raw["plant"], noise_std_kN=0.2)), step.path)
+    assert render(other) == render(step) and other.simulation_hash != step.simulation_hash
+
+
+def test_verify_and_replay_find_the_job_after_a_plant_change(project, tmp_path, capsys):
+    """The module generated before the noise change verifies against the new job; its log replays with provenance."""
+    old_job = tmp_path / "noise_before.toml"
+    old_job.write_text(toml_dumps(BEFORE["noise"]), encoding="utf-8")
+    module = tmp_path / "noise.mod"
+    module.write_text(git(project, "show", "HEAD~1:rapid_out/noise.mod"), encoding="utf-8")
+    with cwd(project):
+        rc, out, _ = run(capsys, "verify", str(module), "--job", "jobs/noise.toml", "--json")
+        assert rc == 0, out
+        assert "not generated from this version" not in out
+        rc, _, err = run(capsys, "run", str(module), "--job", str(old_job), "--files", str(tmp_path / "logs"))
+        assert rc == 0, err
+        rc, out, _ = run(capsys, "replay", str(tmp_path / "logs" / "noise.csv"), "--job", "jobs/noise.toml", "--json")
+    rep = json.loads(out)
+    assert rc == 0 and rep["hash_match"] is True
