@@ -42,7 +42,8 @@ METRIC_LABELS = {
     "measured_std_N": ("measured force std", "N", ".1f"),
     "measured_mae_kN": ("measured force MAE", "kN", ".4f"),
     "at_limit_fraction": ("depth at a limit", "of samples", ".3f"),
-    "settling_s": ("settling after steps (longest)", "s", ".1f"),
+    "settling_s": ("settling after steps (longest settled)", "s", ".1f"),
+    "steps_not_settled": ("steps not settled at the end", "", "d"),
     "guard_trips": ("guard trips", "", "d"),
 }
 #: below this relative change (and the absolute one below) a metric counts as unchanged
@@ -254,8 +255,10 @@ def behaviour(job) -> tuple[dict, object]:
     out["measured_mae_kN"] = sim["measured"]["mae_kN"]
     steps = sim.get("steps")
     settle = [s["settling_time_s"] for s in steps] if steps else []
-    out["settling_s"] = None if not settle or None in settle else max(settle)
-    out["settled"] = None if not settle else None not in settle
+    settled = [t for t in settle if t is not None]
+    out["settling_s"] = max(settled) if settled else None
+    # a step still outside the band when the run ends (usually the last, cut by plant.seconds)
+    out["steps_not_settled"] = len(settle) - len(settled) if settle else None
     out["guard_trips"] = int(sum(1 for f in trace["fault"] if f))
     out["seed"] = sim["seed"]
     out["plant_hash"] = sim["plant_hash"]
@@ -556,9 +559,20 @@ def _poles(ps) -> str:
     return ", ".join(f"{re:.4g}{im:+.4g}j" if im else f"{re:.4g}" for re, im in ps)
 
 
+def design_unchanged(entry: dict) -> str | None:
+    """One line for a design that did not change (gains, poles, robust check), else None."""
+    b, a = entry["design"]["before"], entry["design"]["after"]
+    if b is None or b != a:
+        return None
+    r = a["robust"]
+    return (f"design unchanged: g1 {a['gains']['g1']:.6g}, g2 {a['gains']['g2']:.6g}, g3 {a['gains']['g3']:.6g};"
+            f" robust check {'ok' if r['pass'] else 'FAIL'}, worst rho {r['worst_rho']:.4f} ({r['worst']}),"
+            f" {r['unstable']} of {r['cases']} unstable")
+
+
 def design_rows(entry: dict) -> list[tuple[str, str, str]]:
     b, a = entry["design"]["before"], entry["design"]["after"]
-    if b is None and a is None:
+    if (b is None and a is None) or design_unchanged(entry):
         return []
     rows = []
     for g in ("g1", "g2", "g3"):
@@ -586,14 +600,10 @@ def metric_rows(entry: dict) -> list[tuple[str, str, str, str]]:
     rows = []
     for key, (label, unit, spec) in METRIC_LABELS.items():
         vals = [None if m is None else m.get(key) for m in (mb, ma)]
-        if key == "settling_s" and all(m is None or m.get("settled") is None for m in (mb, ma)):
+        if key in ("settling_s", "steps_not_settled") and all(m is None or m.get("steps_not_settled") is None
+                                                              for m in (mb, ma)):
             continue  # no reference steps
-        shown = []
-        for m, v in zip((mb, ma), vals):
-            if key == "settling_s" and m is not None and m.get("settled") is False:
-                shown.append("not settled")
-            else:
-                shown.append(_num(v, spec, unit if unit != "of samples" else ""))
+        shown = [_num(v, spec, unit if unit != "of samples" else "") for v in vals]
         p = None if ch is None else ch.get(key)
         rows.append((label, *shown, "-" if p is None else f"{p:+.1f} %"))
     return rows
@@ -626,6 +636,8 @@ def markdown(rep: dict) -> str:
             out += ["", "| job key | before | after |", "|---|---|---|"]
             out += [f"| `{c['key']}` | {_md(_show(c['before']))} | {_md(_show(c['after']))} |" for c in e["changes"]]
         rows = design_rows(e)
+        if design_unchanged(e):
+            out += ["", _md(design_unchanged(e)[0].upper() + design_unchanged(e)[1:]) + "."]
         if rows:
             out += ["", "| design | before | after |", "|---|---|---|"]
             out += [f"| {n} | {_md(b)} | {_md(a)} |" for n, b, a in rows]
@@ -660,6 +672,8 @@ def print_text(rep: dict) -> None:
             print(f"     note: {n}")
         for c in e["changes"]:
             print(f"     {c['key']}: {_show(c['before'])} -> {_show(c['after'])}")
+        if design_unchanged(e):
+            print(f"     {design_unchanged(e)}")
         for n, b, a in design_rows(e):
             print(f"     {n:28s} {b:>34s}  ->  {a}")
         for n, b, a, c in metric_rows(e):

@@ -40,13 +40,16 @@ def job(name: str, module: str, **changes) -> dict:
     for key, value in changes.items():
         section, k = key.split("__")
         raw[section][k] = value
+        if value is None:
+            del raw[section][k]
     return raw
 
 
 BEFORE = {"gain": job("gain", "FswGain"), "noise": job("noise", "FswNoise"), "ref": job("ref", "FswRef")}
 AFTER = {"gain": job("gain", "FswGain", design__zeta=0.8),
          "noise": job("noise", "FswNoise", plant__noise_std_kN=0.2),
-         "ref": job("ref", "FswRef", reference__level_kN=3.8)}
+         "ref": job("ref", "FswRef", reference__kind="steps", reference__level_kN=None,
+                    reference__levels_kN=[3.7, 3.9], reference__durations_s=[2.0, 10.0])}
 
 
 @contextlib.contextmanager
@@ -142,12 +145,22 @@ def test_plant_noise_change_is_no_module_change(review_json):
     assert e["metrics"]["after"]["measured_std_N"] > e["metrics"]["before"]["measured_std_N"]
 
 
-def test_reference_change_changes_the_module(review_json):
+def test_reference_change_changes_the_module(review_json, tmp_path, capsys):
     e = by_name(review_json[1])["ref"]
-    assert e["changed_keys"] == ["reference.level_kN"]
+    assert e["changed_keys"] == ["reference.durations_s", "reference.kind", "reference.level_kN",
+                                 "reference.levels_kN"]
     assert e["module_changed"] is True
-    assert "+  CONST num REF_LEVEL := 3.8;  ! reference force, kN" in e["module_diff"]
-    assert e["design"]["before"]["gains"] == e["design"]["after"]["gains"]
+    assert "-  CONST num REF_LEVEL := 3.7;  ! reference force, kN" in e["module_diff"]
+    assert e["design"]["before"] == e["design"]["after"]
+    assert "design unchanged" not in e["verdict"] and e["verify"] == "ok"
+    # the step's settling time: simulate --json's steps[] of the new job
+    sim, _, _ = independent(tmp_path, capsys, AFTER["ref"], "ref_after")
+    (step,) = sim["steps"]
+    assert step["t_s"] == pytest.approx(2.0)
+    assert e["metrics"]["after"]["settling_s"] == step["settling_time_s"]
+    # with the Fig. 7 noise (filtered std ~50 N) the filtered force never stays in the 2 % band (4 N) of the step
+    assert step["settling_time_s"] is None and e["metrics"]["after"]["steps_not_settled"] == 1
+    assert e["metrics"]["before"]["steps_not_settled"] is None  # a constant reference has no step
 
 
 def test_gain_change_design_and_metric_deltas(review_json, tmp_path, capsys):
@@ -218,7 +231,8 @@ def test_markdown_matches_golden_and_is_tables(project, capsys, request):
     assert modules == {"jobs/gain.toml": "changed", "jobs/noise.toml": "unchanged", "jobs/ref.toml": "changed"}
     keys = [t for t in tables if t[0] == ["job key", "before", "after"]]
     assert [t[1:] for t in keys] == [[["`design.zeta`", "0.9", "0.8"]], [["`plant.noise_std_kN`", "0.12", "0.2"]],
-                                     [["`reference.level_kN`", "3.7", "3.8"]]]
+                                     [["`reference.durations_s`", "unset", "[2.0, 10.0]"], ["`reference.kind`", '"constant"', '"steps"'],
+                                      ["`reference.level_kN`", "3.7", "unset"], ["`reference.levels_kN`", "unset", "[3.7, 3.9]"]]]
     behaviour = [t for t in tables if t[0][0].startswith("simulated behaviour")]
     assert len(behaviour) == 3 and all(len(row) == 4 for t in behaviour for row in t)
 
