@@ -277,6 +277,7 @@ class Side:
     design: dict | None = None
     metrics: dict | None = None
     trace: object = None
+    raw: dict = field(default_factory=dict)  # the file's keys, flattened, for a job that does not load
 
 
 def evaluate(root: Path, path: str, where: str, committed: str | None, full: bool = True) -> Side:
@@ -295,7 +296,16 @@ def evaluate(root: Path, path: str, where: str, committed: str | None, full: boo
                 side.metrics, side.trace = behaviour(job)
         except JobError as exc:
             side.error = f"{where}: {exc}"
+        side.raw = _raw_keys(Path(path))
     return side
+
+
+def _raw_keys(path: Path) -> dict:
+    try:
+        raw = tomllib.loads(read_input_bytes(path).decode("utf-8-sig"))
+    except (InputFileError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        return {}
+    return {f"{s}.{k}": v for s, sec in raw.items() if isinstance(sec, dict) for k, v in sec.items()}
 
 
 def _verify(root: Path, side: Side, scratch: Path) -> dict:
@@ -331,8 +341,16 @@ def _show(v) -> str:
     return json.dumps(v, separators=(", ", ": "))
 
 
-def changed_keys(old, new) -> list[dict]:
-    a, b = (_flat(old) if old else {}), (_flat(new) if new else {})
+def changed_keys(old: Side | None, new: Side | None) -> list[dict]:
+    """The `section.key`s that differ, defaults filled in (a job that does not load: its file's keys)."""
+    if old is None or new is None:
+        return []  # an added or removed job: every key is new
+    if old.job is not None and new.job is not None:
+        a, b = _flat(old.job), _flat(new.job)
+    elif old.raw and new.raw:  # one does not load: the keys as written in the two files
+        a, b = old.raw, new.raw
+    else:
+        return []
     return [{"key": k, "before": a.get(k), "after": b.get(k)} for k in sorted(set(a) | set(b)) if a.get(k) != b.get(k)]
 
 
@@ -406,7 +424,9 @@ def _verdict(entry: dict, failures: list[str]) -> str:
         else:
             k, v = max(moved.items(), key=lambda kv: abs(kv[1]))
             parts.append(f"{METRIC_LABELS[k][0]} {'down' if v < 0 else 'up'} {abs(v):.0f} %")
-    return "; ".join(parts) if parts else "no change"
+    if not parts:
+        parts.append("module changed" if entry["module_changed"] else "no change")
+    return "; ".join(parts)
 
 
 def compare(name: str, old: Side | None, new: Side | None, gates: Gates, verify: dict | None) -> dict:
@@ -415,7 +435,8 @@ def compare(name: str, old: Side | None, new: Side | None, gates: Gates, verify:
     before_mod = old.module if old else None
     after_mod = new.module if new else None
     committed_changed = (old.committed if old else None) != (new.committed if new else None)
-    diff = module_diff(before_mod, after_mod, name)
+    refused = (old is not None and old.module is None) or (new is not None and new.module is None)
+    diff = [] if refused else module_diff(before_mod, after_mod, name)  # a refused job has no module to compare
     if not diff and committed_changed and old and new and old.committed and new.committed:
         diff = module_diff(old.committed, new.committed, name)
     notes = []
@@ -427,8 +448,8 @@ def compare(name: str, old: Side | None, new: Side | None, gates: Gates, verify:
         "name": name,
         "status": status,
         "module_changed": bool(diff),
-        "changed_keys": [c["key"] for c in changed_keys(old.job if old else None, new.job if new else None)],
-        "changes": changed_keys(old.job if old else None, new.job if new else None),
+        "changed_keys": [c["key"] for c in changed_keys(old, new)],
+        "changes": changed_keys(old, new),
         "module_diff": diff,
         "design": {"before": old.design if old else None, "after": new.design if new else None},
         "robust": {"before": old.design["robust"] if old and old.design else None,
@@ -500,6 +521,11 @@ def review_files(old_path: Path, new_path: Path, gates: Gates) -> dict:
         scratch = Path(tmp)
         if old_path.suffix == ".mod":
             old, new = (_module_side(p) for p in (old_path, new_path))
+            if old.job is not None and new.job is not None and old.job.path.resolve() == new.job.path.resolve():
+                # one job file for both: its old version is not at hand, only the module text is
+                old = Side(old.path, module=old.module,
+                           error=f"{old_path}: names the same job file as {new_path}; for the design and behaviour"
+                                 " before, give two job files or review in git")
         else:
             old, new = (evaluate(Path.cwd(), str(p), str(p), None) for p in (old_path, new_path))
         if old_path.suffix == ".mod":
@@ -620,7 +646,9 @@ def markdown(rep: dict) -> str:
         ra = e["robust"]["after"]
         rob = "-" if ra is None else ("ok" if ra["pass"] else "FAIL") + f" (rho {ra['worst_rho']:.4f})"
         mark = "" if e["pass"] else "**FAIL**: "
-        out.append(f"| `{e['name']}` | {'changed' if e['module_changed'] else 'unchanged'} | {rob} |"
+        module = "-" if e["errors"]["after"] or e["status"] == "removed" else (
+            "changed" if e["module_changed"] else "unchanged")
+        out.append(f"| `{e['name']}` | {module} | {rob} |"
                    f" {e['verify'] or '-'} | {mark}{_md(e['verdict'])} |")
     for e in rep["jobs"]:
         out += ["", f"### `{e['name']}`", "", f"**{_md(e['verdict'])}**"]

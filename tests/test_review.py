@@ -349,3 +349,40 @@ def test_verify_and_replay_find_the_job_after_a_plant_change(project, tmp_path, 
         rc, out, _ = run(capsys, "replay", str(tmp_path / "logs" / "noise.csv"), "--job", "jobs/noise.toml", "--json")
     rep = json.loads(out)
     assert rc == 0 and rep["hash_match"] is True
+
+
+def test_refused_added_and_removed_jobs(project, capsys):
+    """A new version the job loader refuses fails the review (exit 1, the refusal named); added and removed jobs."""
+    jobs = project / "jobs"
+    old = (jobs / "ref.toml").read_text(encoding="utf-8")
+    try:
+        (jobs / "ref.toml").write_text(toml_dumps(job("ref", "FswRef", reference__level_kN=30.0)), encoding="utf-8")
+        (jobs / "extra.toml").write_text(toml_dumps(job("extra", "FswExtra")), encoding="utf-8")
+        (jobs / "gain.toml").unlink()
+        with cwd(project):
+            rc, out, _ = run(capsys, "review", "--json")
+        assert rc == 1
+        e = by_name(json.loads(out))
+        assert e["ref"]["verdict"] == "new job is refused" and e["ref"]["pass"] is False
+        assert "working tree: jobs/ref.toml: reference.level_kN: 30 kN is outside" in e["ref"]["errors"]["after"]
+        assert e["ref"]["changed_keys"] == ["reference.durations_s", "reference.kind", "reference.level_kN",
+                                            "reference.levels_kN"]  # as written in the files
+        assert e["extra"]["status"] == "added" and e["extra"]["verify"] == "ok" and e["extra"]["module_changed"]
+        assert e["gain"]["status"] == "removed" and e["gain"]["verdict"] == "job removed" and e["gain"]["pass"]
+    finally:
+        (jobs / "ref.toml").write_text(old, encoding="utf-8")
+        (jobs / "extra.toml").unlink()
+        git(project, "checkout", "-q", "--", "jobs/gain.toml")
+
+
+def test_two_modules(project, tmp_path, capsys):
+    """Two modules: the diff and verify of the new one; the old one's job version is not at hand, and it says so."""
+    old = tmp_path / "rapid_out" / "ref.mod"
+    old.parent.mkdir()
+    old.write_text(git(project, "show", "HEAD~1:rapid_out/ref.mod"), encoding="utf-8")
+    with cwd(project):
+        rc, out, _ = run(capsys, "review", str(old), "rapid_out/ref.mod", "--json")
+    assert rc == 0
+    (e,) = json.loads(out)["jobs"]
+    assert e["module_changed"] and "-  CONST num REF_LEVEL := 3.7;  ! reference force, kN" in e["module_diff"]
+    assert e["verify"] == "ok" and e["design"]["before"] is None and "same job file" in e["errors"]["before"]
