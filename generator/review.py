@@ -137,12 +137,15 @@ def _wanted(path: str) -> bool:
 class Tree:
     """The project's files at one revision (None: the working tree), {repo-relative path: bytes}."""
 
-    def __init__(self, root: Path, rev: str | None):
+    def __init__(self, root: Path, rev: str | None, option: str = "--base"):
         self.root, self.rev = root, rev
         if rev is None:
             names = _git(root, "ls-files", "-z", "--cached", "--others", "--exclude-standard").split(b"\0")
         else:
-            _git(root, "rev-parse", "--verify", "--quiet", f"{rev}^{{commit}}")
+            try:
+                _git(root, "rev-parse", "--verify", "--quiet", f"{rev}^{{commit}}")
+            except ReviewError:
+                raise ReviewError(f"{option}: {rev!r} is not a commit of the repository {root}") from None
             names = _git(root, "ls-tree", "-r", "-z", "--name-only", rev).split(b"\0")
         self.files: dict[str, bytes] = {}
         for raw in names:
@@ -471,9 +474,9 @@ def compare(name: str, old: Side | None, new: Side | None, gates: Gates, verify:
 
 
 # --------------------------------------------------------------------------- the review
-def review_git(root: Path, base: str, head: str | None, only: list[str], gates_from_head: bool = True) -> dict:
+def review_git(root: Path, base: str, head: str | None, only: list[str]) -> dict:
     """Every job whose file, resolved contents or committed module differs between two revisions."""
-    trees = Tree(root, base), Tree(root, head)
+    trees = Tree(root, base, "--base"), Tree(root, head, "--head")
     with tempfile.TemporaryDirectory(prefix="fswgen-review-") as tmp:
         dirs = Path(tmp, "before"), Path(tmp, "after")
         scratch = Path(tmp, "verify")

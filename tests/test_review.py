@@ -300,8 +300,18 @@ def test_bad_input_is_one_line(tmp_path, capsys):
     with cwd(tmp_path):
         rc, _, err = run(capsys, "review")
         assert rc == 2 and len(err.strip().splitlines()) == 1 and "not in a git repository" in err
+        (tmp_path / "b.mod").write_text("MODULE B\nENDMODULE\n", encoding="utf-8")
         rc, _, err = run(capsys, "review", "a.toml", "b.mod")
-        assert rc == 2 and len(err.strip().splitlines()) == 1
+        assert rc == 2 and err.startswith("fswgen: b.mod: two job files (.toml) or two modules (.mod) are compared")
+        assert len(err.strip().splitlines()) == 1
+
+
+def test_unknown_revision_is_exit_2(project, capsys):
+    with cwd(project):
+        rc, out, err = run(capsys, "review", "--base", "no-such-branch")
+    assert rc == 2 and out == ""
+    assert err.startswith("fswgen: --base: 'no-such-branch' is not a commit of the repository ")
+    assert len(err.strip().splitlines()) == 1
 
 
 def test_subprocess_plot(project, tmp_path):
