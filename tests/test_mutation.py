@@ -262,7 +262,7 @@ def exercise_raw() -> dict:
     """fig7 with every constant the JOB_CONSTANT survivors hide made to matter (b2 = Table 2's,
     F_SCALE 0.5 and F_OFFSET 0.25, steps with preview 3 whose first samples differ, so that
     RefAt(PREVIEW - 1) and RefAt(PREVIEW - 2) differ from their mutants) and a reference that
-    drives the depth to D_MAX (5.3 kN), then to D_MIN (2.5 kN), then steps down to 1.7 kN while the
+    drives the depth to D_MAX (5.0 kN: beyond what the plant reaches there, and 0.5 kN below the force abort as the envelope asks), then to D_MIN (2.5 kN), then steps down to 1.7 kN while the
     depth rests at D_MIN (u <= 0 without the rate limit acting, so the ELSE branch's limited shows);
     low noise and D0 near the steady depth so the first sample is not rate-limited."""
     raw = tomllib.loads(FIG7_JOB.read_text(encoding="utf-8"))
@@ -270,7 +270,7 @@ def exercise_raw() -> dict:
     raw["process"]["initial_depth_mm"] = 4.53
     raw["model"] = {"b2": -2.57e-5}  # Table 2's b2
     raw["design"] = {"preview_samples": 3}
-    raw["reference"] = {"kind": "steps", "levels_kN": [3.5, 3.6, 3.7, 3.8, 5.3, 2.5, 1.7, 3.7],
+    raw["reference"] = {"kind": "steps", "levels_kN": [3.5, 3.6, 3.7, 3.8, 5.0, 2.5, 1.7, 3.7],
                         "durations_s": [0.1, 0.1, 0.1, 2.7, 3.0, 4.0, 2.0, 2.0]}
     raw["robot"] = {"force_scale_kN_per_V": 0.5, "force_offset_kN": 0.25, "end_mm": [32.0, 0.0, 0.0]}
     raw["plant"].update(noise_std_kN=0.01, ripple_amplitude_kN=0.0)
