@@ -5,8 +5,8 @@ minimum-variance lower bound.
 
 Every controller runs on the same simulated plant as `fswgen simulate` (the job's [plant]
 section and seed, so the same noise sequence and the same reference), for the job's
-[plant] seconds, through reference.simulate.closed_loop; the metrics are those of
-`fswgen simulate` (reference.simulate.trace_metrics: std_N is the RMS of force - reference,
+[plant] seconds, through fswgen.reference.simulate.closed_loop; the metrics are those of
+`fswgen simulate` (fswgen.reference.simulate.trace_metrics: std_N is the RMS of force - reference,
 MAE the mean absolute error), of the filtered force f (the Kalman output, the controlled
 signal) and of the measured force y (the raw sensor reading). With --seeds N the figures are
 means over the noise seeds 0..N-1 instead of the job's seed.
@@ -15,7 +15,7 @@ Controllers (all float64, all with the same Kalman filter in front, the same dep
 the same depth rate limit and the same back-calculation of u = d^gamma after a limit acted,
 all starting from the same state at the end of the dwell):
 
-* paper      reference.controller.Controller as the job configures it (eqs. 17-27, SPC);
+* paper      fswgen.reference.controller.Controller as the job configures it (eqs. 17-27, SPC);
 * preview    the same with design.preview_samples = nd (r(k+1+nd) known ahead);
 * no SPC     the paper's law with the Smith predictor-corrector removed (e1 = 0, eq. 26
              dropped): e(k) = r(k) - f(k); the implementation below reproduces the paper row
@@ -74,11 +74,11 @@ import numpy as np
 
 from _common import emit_json, machine, machine_lines  # noqa: E402  (sets sys.path)
 
-from generator import config  # noqa: E402
-from generator.job import load_job  # noqa: E402
-from reference.controller import Sample, depth_from_u  # noqa: E402
-from reference.plant import Plant  # noqa: E402
-from reference.simulate import closed_loop, trace_metrics  # noqa: E402
+from fswgen import config  # noqa: E402
+from fswgen.job import load_job  # noqa: E402
+from fswgen.reference.controller import Sample, depth_from_u  # noqa: E402
+from fswgen.reference.plant import Plant  # noqa: E402
+from fswgen.reference.simulate import closed_loop, trace_metrics  # noqa: E402
 
 JOBS = ("fig7_constant", "fig8_steps", "fig9_sine")
 ROBUST_JOBS = {"fig7_constant": "fig7_robust", "fig8_steps": "fig8_robust", "fig9_sine": "fig9_robust"}
@@ -91,7 +91,7 @@ GRID_KI = np.geomspace(0.005, 0.6, 15)
 # --------------------------------------------------------------------------- controllers
 class _Loop:
     """Filter, limits and bookkeeping shared by the benchmark's own controllers (float64, the
-    same operations in the same order as reference.controller.Controller.step)."""
+    same operations in the same order as fswgen.reference.controller.Controller.step)."""
 
     def __init__(self, params, reference):
         self.params = params
@@ -198,7 +198,7 @@ class PI(_Loop):
 # --------------------------------------------------------------------------- linear loops
 def _loop_plant(job):
     """The job's plant as the linear loop sees it (its gain_scale, nd and hypothesis)."""
-    from reference.loop_analysis import LoopPlant
+    from fswgen.reference.loop_analysis import LoopPlant
 
     m = job.dynamic_model()
     return LoopPlant(m.a1, m.a2, m.b1, m.b2, m.nd, job["plant"]["hypothesis"], job["plant"]["gain_scale"],
@@ -206,9 +206,9 @@ def _loop_plant(job):
 
 
 def linear_loop(job, name: str, gains=None):
-    """The row's controller as reference.loop_analysis sees it (preview does not change the loop)."""
-    from generator.robustness import loop_of
-    from reference.loop_analysis import pi_controller
+    """The row's controller as fswgen.reference.loop_analysis sees it (preview does not change the loop)."""
+    from fswgen.robustness import loop_of
+    from fswgen.reference.loop_analysis import pi_controller
 
     if name in ("paper", "preview", "no SPC"):
         ctrl = loop_of(job, job.design().gains)
@@ -221,7 +221,7 @@ def linear_loop(job, name: str, gains=None):
 
 
 def linear_figures(job, name: str, gains=None) -> dict:
-    from reference.loop_analysis import sensitivity_peak, spectral_radius
+    from fswgen.reference.loop_analysis import sensitivity_peak, spectral_radius
 
     ctrl, plant = linear_loop(job, name, gains), _loop_plant(job)
     rho = spectral_radius(ctrl, plant)

@@ -11,10 +11,10 @@ import json
 import sys
 from pathlib import Path
 
-from generator import __version__, generate, identify, replay, robustness, runcmd
-from generator.files import OutputPathError, check_output_dir, check_output_file
-from generator.job import JobError, load_job
-from generator.logs import LogError
+from fswgen import __version__, generate, identify, replay, robustness, runcmd
+from fswgen.files import OutputPathError, check_output_dir, check_output_file
+from fswgen.job import JobError, load_job
+from fswgen.logs import LogError
 
 DEFAULT_JOB = "fig7_constant"
 
@@ -28,7 +28,7 @@ def _pair(z: complex) -> list[float]:
 
 
 def _design_report(job) -> dict:
-    from reference.kalman import KalmanFilter
+    from fswgen.reference.kalman import KalmanFilter
 
     model, static, des = job.dynamic_model(), job.static_model(), job.design()
     f = job["filter"]
@@ -101,7 +101,7 @@ def _print_design(rep: dict) -> None:
 
 def _robust_args(args) -> tuple[dict[int, str], float | None, float | None]:
     """--exclude RUN=REASON (repeatable), --gain-factor F, --rho-max R: checked, or UsageError."""
-    from reference import paper
+    from fswgen.reference import paper
 
     if not args.robust:
         for opt, val in (("--rho-max", args.rho_max), ("--gain-factor", args.gain_factor), ("--exclude", args.exclude)):
@@ -128,17 +128,17 @@ def cmd_design(args) -> int:
         raise JobError(job.path, "job.kind", f"design needs a weld job, got {job.kind!r}")
     rep = _design_report(job)
     if args.robust:
-        from generator.robustness import robust_report
+        from fswgen.robustness import robust_report
 
         rep.update(robust_report(job, rho_max, exclude, gain_factor))
     if args.plot:
         if args.robust:
-            from generator.plots import plot_robust
+            from fswgen.plots import plot_robust
 
             plot_robust(job, rep, Path(args.plot))
         else:
-            from generator.plots import plot_design
-            from generator.robustness import design_responses
+            from fswgen.plots import plot_design
+            from fswgen.robustness import design_responses
 
             plot_design(job.dynamic_model(), job.design(), design_responses(job), Path(args.plot),
                         title=f"{job.stem}: design on the job's model")
@@ -147,15 +147,15 @@ def cmd_design(args) -> int:
     else:
         _print_design(rep)
         if args.robust:
-            from generator.robustness import print_robust
+            from fswgen.robustness import print_robust
 
             print_robust(rep)
     return 0 if not args.robust or rep["robust"]["pass"] else 1
 
 
 def cmd_simulate(args) -> int:
-    from generator import config
-    from reference.simulate import closed_loop, trace_metrics
+    from fswgen import config
+    from fswgen.reference.simulate import closed_loop, trace_metrics
 
     job = load_job(args.job)
     if args.seconds is not None and not (0 < args.seconds <= 3600):
@@ -171,7 +171,7 @@ def cmd_simulate(args) -> int:
     trace = closed_loop(ctrl, plant, n)
     metrics = trace_metrics(trace, ctrl.params)
     if job["reference"]["kind"] == "steps":
-        from reference.metrics import step_metrics
+        from fswgen.reference.metrics import step_metrics
 
         metrics["steps"] = step_metrics(trace["r_kN"], trace["F_hat_kN"], job["model"]["T_s"])
     metrics["job"] = job.display_path
@@ -180,7 +180,7 @@ def cmd_simulate(args) -> int:
     if args.trace:
         _write_trace(Path(args.trace), trace)
     if args.plot:
-        from generator.plots import plot_run
+        from fswgen.plots import plot_run
 
         plot_run(trace, Path(args.plot), title=f"{job.stem}: simulation", limits=job["limits"])
     if args.json:
@@ -199,7 +199,7 @@ def cmd_simulate(args) -> int:
 
 
 def _write_trace(path: Path, trace) -> None:
-    from generator.files import write_atomic
+    from fswgen.files import write_atomic
 
     names = list(trace.columns)
     lines = [",".join(names)]

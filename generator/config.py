@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from reference.controller import Controller, ControllerParams
-from reference.plant import Plant, PlantConfig
-from reference.paper import KALMAN_Q_RATIO
-from reference.references import make_reference
+from fswgen.reference.controller import Controller, ControllerParams
+from fswgen.reference.plant import Plant, PlantConfig
+from fswgen.reference.paper import KALMAN_Q_RATIO
+from fswgen.reference.references import make_reference
 
-from generator.job import Job
+from fswgen.job import Job
 
 _PLANT_RUN_KEYS = ("seconds", "seed", "hypothesis")
 
@@ -70,9 +70,9 @@ def samples(job: Job, seconds: float | None = None) -> int:
 
 
 def wiring(job: Job):
-    """The cell's physical interface from the job's [robot] section (reference.cell.Wiring)."""
-    from generator.job import steptest_initial_depth_mm
-    from reference.cell import Wiring
+    """The cell's physical interface from the job's [robot] section (fswgen.reference.cell.Wiring)."""
+    from fswgen.job import steptest_initial_depth_mm
+    from fswgen.reference.cell import Wiring
 
     r = job["robot"]
     d0 = steptest_initial_depth_mm(job) if job.kind == "steptest" else job["process"]["initial_depth_mm"]

@@ -10,7 +10,7 @@ Conventions: the work object's z axis is the plate normal pointing OUT of the pl
 z-up work object on the plate surface); the weld path lies on the surface (depth 0); the
 depth d grows into the plate, along -z.
 
-This module does not import generator.job (job.py imports it); a rule breach raises
+This module does not import fswgen.job (job.py imports it); a rule breach raises
 EnvelopeError(key, message), which job.py turns into a JobError naming the file.
 """
 
@@ -19,8 +19,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from generator.rapid_format import MAX_STRING, PREDEFINED, RapidFormatError, check_identifier
-from reference import paper
+from fswgen.rapid_format import MAX_STRING, PREDEFINED, RapidFormatError, check_identifier
+from fswgen.reference import paper
 
 # --------------------------------------------------------------------------- the numbers
 # Depth (paper section V). A job may narrow these, never widen them: below 4.17 mm the
@@ -407,8 +407,8 @@ class Envelope:
 
 
 def for_job(job) -> Envelope:
-    """The envelope of an accepted job (generator.job.load_job has checked it)."""
-    from generator.job import force_range_kN
+    """The envelope of an accepted job (fswgen.job.load_job has checked it)."""
+    from fswgen.job import force_range_kN
 
     rob, lim = job["robot"], job["limits"]
     T_s = sample_period_s(job)

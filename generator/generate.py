@@ -21,9 +21,9 @@ import re
 import sys
 from pathlib import Path
 
-from generator.files import InputFileError, check_output_dir, read_input_head, stale_temp_files, write_atomic
-from generator.job import JOBS_DIR, Job, JobError, load_job, shipped_jobs
-from generator.render import REPO_ROOT, RenderError, job_label, render
+from fswgen.files import InputFileError, check_output_dir, read_input_head, stale_temp_files, write_atomic
+from fswgen.job import JOBS_DIR, Job, JobError, load_job, shipped_jobs
+from fswgen.render import REPO_ROOT, RenderError, job_label, render
 
 DEFAULT_OUT = REPO_ROOT / "rapid_out"
 #: the header line naming the job file (templates/include/header.j2)

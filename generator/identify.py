@@ -39,13 +39,13 @@ from pathlib import Path
 
 import numpy as np
 
-from generator.files import write_atomic
-from generator.logs import LogError, RobotLog, read_log
-from reference import paper
-from reference.kalman import filter_series
-from reference.model import DynamicModel, StaticModel
-from reference.rls import average_models, rls_identify
-from reference.static_fit import fit_static_model_report
+from fswgen.files import write_atomic
+from fswgen.logs import LogError, RobotLog, read_log
+from fswgen.reference import paper
+from fswgen.reference.kalman import filter_series
+from fswgen.reference.model import DynamicModel, StaticModel
+from fswgen.reference.rls import average_models, rls_identify
+from fswgen.reference.static_fit import fit_static_model_report
 
 COLUMNS = ("k", "t_s", "F_raw_kN", "d_cmd_mm")
 META_KEYS = ("v_mm_s", "spindle_rpm")
@@ -356,7 +356,7 @@ def register(sub) -> None:
 
 
 def _check_args(args) -> None:
-    from generator.job import JobError
+    from fswgen.job import JobError
 
     if not (args.P0 > 0 and math.isfinite(args.P0)):
         raise JobError("identify", "--P0", f"must be > 0, got {args.P0:g}")
@@ -377,7 +377,7 @@ def cmd_identify(args) -> int:
     if args.out:
         write_atomic(Path(args.out), model_toml(rep))
     if args.plot:
-        from generator.plots import plot_identification, plot_identification_summary
+        from fswgen.plots import plot_identification, plot_identification_summary
 
         out = Path(args.plot)
         for s in rep["_series"]:

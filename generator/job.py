@@ -15,12 +15,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from generator import envelope as env
-from generator.envelope import EnvelopeError
-from generator.files import InputFileError, read_input_text
-from reference import paper
-from reference.design import Design, DesignError, PoleSpec, design
-from reference.model import DynamicModel, StaticModel
+from fswgen import envelope as env
+from fswgen.envelope import EnvelopeError
+from fswgen.files import InputFileError, read_input_text
+from fswgen.reference import paper
+from fswgen.reference.design import Design, DesignError, PoleSpec, design
+from fswgen.reference.model import DynamicModel, StaticModel
 
 JOBS_DIR = Path(__file__).resolve().parent / "jobs"
 
@@ -303,14 +303,14 @@ class Job:
 
     @property
     def rho_max(self) -> float:
-        from reference.loop_analysis import DEFAULT_RHO_MAX
+        from fswgen.reference.loop_analysis import DEFAULT_RHO_MAX
 
         r = self["design"]["rho_max"]
         return DEFAULT_RHO_MAX if r is None else r
 
     def filter_constants(self) -> tuple[float, float, float]:
         """(K, phi, Kf): steady-state Kalman gain, exp(-lambda T), the plant's inverse-filter gain."""
-        from reference.loop_analysis import filter_constants
+        from fswgen.reference.loop_analysis import filter_constants
 
         f = self["filter"]
         return filter_constants(f["R_kN2"], f["q_ratio"], f["lambda_per_s"], self["model"]["T_s"])
@@ -321,7 +321,7 @@ class Job:
         if d["poles"] is not None:
             return None
         if d["method"] == "robust":
-            from reference.loop_analysis import robust_search
+            from fswgen.reference.loop_analysis import robust_search
 
             K, phi, kf = self.filter_constants()
             found = robust_search(self.dynamic_model(), K, phi, kf, self.rho_max)

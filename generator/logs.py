@@ -21,7 +21,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from generator.files import InputFileError, read_input_text
+from fswgen.files import InputFileError, read_input_text
 
 #: a number as the robot writes it (ASCII only: re.ASCII keeps \d from matching other scripts' digits)
 NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?", re.ASCII)

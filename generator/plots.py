@@ -34,7 +34,7 @@ def plot_run(trace, path: Path, title: str = "", limits: dict | None = None) -> 
 
 
 def _save(fig, path: Path) -> None:
-    from generator.files import write_atomic
+    from fswgen.files import write_atomic
     import io
 
     buf = io.BytesIO()
@@ -99,7 +99,7 @@ def plot_design(model, design, responses: dict, path: Path, title: str = "") -> 
     """The design: noise-free closed-loop responses (left) and the pole-zero map (right).
 
     ``responses``: {label: trace} with t_s, r_kN, F_hat_kN columns (e.g. a reference step and a
-    plate-surface step, from generator.robustness.design_responses).
+    plate-surface step, from fswgen.robustness.design_responses).
     """
     import numpy as np
 
@@ -179,9 +179,9 @@ def plot_robust(job, rep: dict, path: Path) -> None:
     case (bottom); the job's design on the left, the suggested one on the right."""
     import numpy as np
 
-    from generator.robustness import loop_of, robust_options
-    from reference.design import Gains
-    from reference.loop_analysis import loop_frequency_response, plant_set
+    from fswgen.robustness import loop_of, robust_options
+    from fswgen.reference.design import Gains
+    from fswgen.reference.loop_analysis import loop_frequency_response, plant_set
 
     rb, sg = rep["robust"], rep["suggested"]
     designs = [("job's design", Gains(**rep["gains"]), rb["cases"], rep["margins"])]
@@ -201,7 +201,7 @@ def plot_robust(job, rep: dict, path: Path) -> None:
         ax, axr = axes[0, col], axes[1, col]
         rhos = []
         for p in plants:
-            from reference.loop_analysis import spectral_radius
+            from fswgen.reference.loop_analysis import spectral_radius
 
             rho = spectral_radius(ctrl, p)
             rhos.append(rho)

@@ -20,12 +20,12 @@ from pathlib import Path
 
 import jinja2
 
-from reference.controller import FAULT_MESSAGES, GUARD_STOPPED_MESSAGE, Y_LOGGABLE_KN, Y_UNREADABLE_KN
-from reference.steptest import StepSchedule
+from fswgen.reference.controller import FAULT_MESSAGES, GUARD_STOPPED_MESSAGE, Y_LOGGABLE_KN, Y_UNREADABLE_KN
+from fswgen.reference.steptest import StepSchedule
 
-from generator import __version__, config
-from generator.job import Job, JobError, steptest_initial_depth_mm
-from generator.rapid_format import (
+from fswgen import __version__, config
+from fswgen.job import Job, JobError, steptest_initial_depth_mm
+from fswgen.rapid_format import (
     MAX_STRING,
     TARGETS,
     DuplicateNameError,
@@ -35,8 +35,8 @@ from generator.rapid_format import (
     rapid_string,
     scan_identifiers,
 )
-from reference import references as refs
-from reference.controller import LOG_COLUMNS, rate_limit_per_sample_mm
+from fswgen.reference import references as refs
+from fswgen.reference.controller import LOG_COLUMNS, rate_limit_per_sample_mm
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 TEMPLATES_DIR = REPO_ROOT / "templates"
@@ -359,7 +359,7 @@ def weld_context(job: Job) -> dict:
     if d["method"] == "robust":  # the header states the searched specification
         spec = job.pole_spec()
         d = dict(d, tau_s=spec.tau_s, wn_rad_s=spec.wn_rad_s, zeta=spec.zeta)
-    from generator.robustness import header_lines
+    from fswgen.robustness import header_lines
 
     ctx["robust_lines"] = [_text(job, "design", line) for line in header_lines(job)]
     ctx.update(
@@ -450,7 +450,7 @@ def steptest_boundaries(job: Job) -> list[int]:
 
 
 def steptest_depths_f32(job: Job, n: int) -> list[float]:
-    """The depth the step-test TRAP commands at samples 0..n-1 (reference.steptest)."""
+    """The depth the step-test TRAP commands at samples 0..n-1 (fswgen.reference.steptest)."""
     return steptest_schedule(job).depths_f32(n)
 
 

@@ -39,11 +39,11 @@ from pathlib import Path
 
 import numpy as np
 
-from generator import config
-from generator.job import JobError, load_job
-from generator.logs import LogError, read_log
-from generator.render import LOG_DECIMALS
-from reference.controller import LOG_COLUMNS, Controller
+from fswgen import config
+from fswgen.job import JobError, load_job
+from fswgen.logs import LogError, read_log
+from fswgen.render import LOG_DECIMALS
+from fswgen.reference.controller import LOG_COLUMNS, Controller
 
 #: columns every weld log has; later columns of LOG_COLUMNS are compared when the log has them
 BASE_COLUMNS = ("k", "t_s", "F_raw_kN", "F_hat_kN", "r_kN", "e1_kN", "e_kN", "u", "d_cmd_mm", "limited")
@@ -188,7 +188,7 @@ def cmd_replay(args) -> int:
     for w in rep["warnings"]:
         print(f"fswgen: {w}", file=sys.stderr)
     if args.plot:
-        from generator.plots import plot_replay
+        from fswgen.plots import plot_replay
 
         plot_replay(rep, Path(args.plot))
     if args.json:

@@ -8,7 +8,7 @@ is the job's (model, gains, filter, limits), with its operating-point factor
 v^alpha w^beta at the run's v and spindle speed, as a job for that run would
 have it.
 
-Per case, two closed loops (reference.simulate.closed_loop):
+Per case, two closed loops (fswgen.reference.simulate.closed_loop):
 
 * noise-free reference step: r steps at 2 s from F(4.35 mm) to F(4.55 mm)
   (eq. 16 and eq. 6 at the run's v and w, so every run stays inside the depth
@@ -38,15 +38,15 @@ from dataclasses import replace
 
 import numpy as np
 
-from generator import config
-from generator.job import JobError, load_job
-from reference import paper
-from reference.controller import Controller
-from reference.metrics import step_metrics, tracking_metrics
-from reference.model import DynamicModel
-from reference.plant import Plant, PlantConfig
-from reference.references import make_reference
-from reference.simulate import closed_loop
+from fswgen import config
+from fswgen.job import JobError, load_job
+from fswgen.reference import paper
+from fswgen.reference.controller import Controller
+from fswgen.reference.metrics import step_metrics, tracking_metrics
+from fswgen.reference.model import DynamicModel
+from fswgen.reference.plant import Plant, PlantConfig
+from fswgen.reference.references import make_reference
+from fswgen.reference.simulate import closed_loop
 
 DEFAULT_JOB = "fig7_constant"
 STEP_DEPTHS_MM = (4.35, 4.55)
@@ -145,7 +145,7 @@ def robustness(job_path=None) -> dict:
     if job.kind != "weld":
         raise JobError(job.path, "job.kind", f"robustness needs a weld job, got {job.kind!r}")
     nd = job["model"]["nd"]
-    from reference.loop_analysis import LoopPlant, spectral_radius
+    from fswgen.reference.loop_analysis import LoopPlant, spectral_radius
 
     ctrl = loop_of(job, job.design().gains)
     kf = job.filter_constants()[2]
@@ -238,7 +238,7 @@ def cmd_robustness(args) -> int:
     if args.plot:
         from pathlib import Path
 
-        from generator.plots import plot_design
+        from fswgen.plots import plot_design
 
         job = load_job(args.job or DEFAULT_JOB)
         plot_design(job.dynamic_model(), job.design(), design_responses(job), Path(args.plot),
@@ -262,28 +262,28 @@ COST_NOTE = ("on the exact model tracking does not depend on the gains (f = r de
 
 
 def robust_options(exclude: dict[int, str] | None = None, gain_factor: float | None = None):
-    from reference.loop_analysis import PlantSetOptions
+    from fswgen.reference.loop_analysis import PlantSetOptions
 
     return PlantSetOptions(exclude_runs=tuple(sorted(exclude or {})), gain_factor=gain_factor)
 
 
 def _nominal_plant(job, hypothesis: str):
-    from reference.loop_analysis import LoopPlant
+    from fswgen.reference.loop_analysis import LoopPlant
 
     m = job.dynamic_model()
     return LoopPlant(m.a1, m.a2, m.b1, m.b2, m.nd, hypothesis, 1.0, job.filter_constants()[2], "nominal")
 
 
 def loop_of(job, gains):
-    """The job's controller with these gains, as reference.loop_analysis sees it."""
-    from reference.loop_analysis import loop_controller
+    """The job's controller with these gains, as fswgen.reference.loop_analysis sees it."""
+    from fswgen.reference.loop_analysis import loop_controller
 
     K, phi, _ = job.filter_constants()
     return loop_controller(job.dynamic_model(), gains, K, phi)
 
 
 def _margins(job, gains) -> dict:
-    from reference.loop_analysis import margins, stable_delays
+    from fswgen.reference.loop_analysis import margins, stable_delays
 
     out = {}
     for hyp in ("filtered", "raw"):
@@ -295,7 +295,7 @@ def _margins(job, gains) -> dict:
 
 
 def _cases(job, gains, options) -> list:
-    from reference.loop_analysis import robust_cases
+    from fswgen.reference.loop_analysis import robust_cases
 
     K, phi, kf = job.filter_constants()
     return robust_cases(job.dynamic_model(), gains, K, phi, kf, options)
@@ -303,7 +303,7 @@ def _cases(job, gains, options) -> list:
 
 def robust_verdict(job, options=None, rho_max: float | None = None) -> dict:
     """The robust check of the job's own design: worst case, counts, pass (every rho <= rho_max)."""
-    from reference.loop_analysis import PlantSetOptions, worst_case
+    from fswgen.reference.loop_analysis import PlantSetOptions, worst_case
 
     cases = _cases(job, job.design().gains, options or PlantSetOptions())
     w = worst_case(cases)
@@ -316,13 +316,13 @@ def robust_verdict(job, options=None, rho_max: float | None = None) -> dict:
 def robust_report(job, rho_max: float | None = None, exclude: dict[int, str] | None = None,
                   gain_factor: float | None = None) -> dict:
     """`fswgen design --robust`: the case table, the margins, noise activity and a suggested specification."""
-    from reference.loop_analysis import model_label, noise_gains, robust_search, worst_case
+    from fswgen.reference.loop_analysis import model_label, noise_gains, robust_search, worst_case
 
     rho_max = job.rho_max if rho_max is None else rho_max
     options = robust_options(exclude, gain_factor)
     gains = job.design().gains
     verdict = robust_verdict(job, options, rho_max)
-    from reference.loop_analysis import delays_text
+    from fswgen.reference.loop_analysis import delays_text
 
     runs = [r for r in options.runs if r not in options.exclude_runs]
     verdict["plants"] = (f"{model_label(job.dynamic_model())} + Table 2 runs {delays_text(runs)}"
@@ -359,7 +359,7 @@ def _margin_line(m: dict) -> str:
     pm = "no gain crossover" if first is None else f"PM {first['phase_margin_deg']:.1f} deg @{first['w_rad_s']:.2f} rad/s"
     dm = "inf" if m["delay_margin_s"] is None else f"{m['delay_margin_s']:.3g} s ({m['delay_margin_samples']:.3g} samples)"
     am = "inf" if m["advance_margin_samples"] is None else f"{m['advance_margin_samples']:.3g} samples"
-    from reference.loop_analysis import delays_text
+    from fswgen.reference.loop_analysis import delays_text
 
     lo, hi = m["stable_gain_range"]
     return (f"GM {gm}; {n} gain crossover{'s' if n != 1 else ''}, {pm}; Ms {m['ms']:.2f}, Mt {m['mt']:.2f}\n"
@@ -422,7 +422,7 @@ def print_robust(rep: dict) -> None:
 
 def header_lines(job) -> list[str]:
     """The robust verdict for a weld module's header: worst rho, delay margin and Ms of the nominal loop."""
-    from reference.loop_analysis import margins
+    from fswgen.reference.loop_analysis import margins
 
     v = robust_verdict(job)
     nd = job["model"]["nd"]

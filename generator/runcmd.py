@@ -6,10 +6,10 @@ import json
 import sys
 from pathlib import Path
 
-from generator import config
-from generator.job import load_job
-from reference.cell import run_cell
-from reference.rapid import RapidRuntimeError, RapidSyntaxError, VirtualController, load_program
+from fswgen import config
+from fswgen.job import load_job
+from fswgen.reference.cell import run_cell
+from fswgen.reference.rapid import RapidRuntimeError, RapidSyntaxError, VirtualController, load_program
 
 
 class RunInputError(ValueError):
@@ -60,7 +60,7 @@ def cmd_run(args) -> int:
     tp = lambda line: print(line, flush=True)  # noqa: E731
     try:
         if job is None:
-            from reference.rapid import Hooks
+            from fswgen.reference.rapid import Hooks
 
             vc = VirtualController(program, files_dir=files_dir, hooks=Hooks(tpwrite=tp))
             result = vc.run()
@@ -98,7 +98,7 @@ def cmd_run(args) -> int:
 
 
 def _write_run_trace(path: Path, run) -> None:
-    from generator.files import write_atomic
+    from fswgen.files import write_atomic
 
     lines = ["k,t_s,F_sensor_kN,d_cmd_mm,x_mm,y_mm,z_mm"]
     for k, t in enumerate(run.trap_start_s):
@@ -110,7 +110,7 @@ def _write_run_trace(path: Path, run) -> None:
 
 
 def _log_name(job) -> str:
-    from generator.verify import _log_file
+    from fswgen.verify import _log_file
 
     return _log_file(job)
 
@@ -118,10 +118,10 @@ def _log_name(job) -> str:
 def _plot_log(result, job, out: Path, module: Path) -> None:
     import numpy as np
 
-    from generator.logs import parse_log
-    from generator.plots import plot_run
-    from generator.verify import _log_file
-    from reference.simulate import Trace
+    from fswgen.logs import parse_log
+    from fswgen.plots import plot_run
+    from fswgen.verify import _log_file
+    from fswgen.reference.simulate import Trace
 
     name = _log_file(job)
     log = parse_log(result.files[name], name)
@@ -130,7 +130,7 @@ def _plot_log(result, job, out: Path, module: Path) -> None:
 
 
 def cmd_verify(args) -> int:
-    from generator.verify import VerifyInputError, default_modules, verify_module
+    from fswgen.verify import VerifyInputError, default_modules, verify_module
 
     modules = [Path(m) for m in args.modules] or default_modules()
     if not modules:

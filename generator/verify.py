@@ -22,20 +22,20 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from generator import config
-from generator.job import Job, JobError, load_job, steptest_initial_depth_mm
-from generator.logs import LogError, parse_log
-from generator.render import (
+from fswgen import config
+from fswgen.job import Job, JobError, load_job, steptest_initial_depth_mm
+from fswgen.logs import LogError, parse_log
+from fswgen.render import (
     CORR_TOL_MM, LOG_DECIMALS, REPO_ROOT, STEPTEST_COLUMNS, plunge_speed_mm_s, steptest_schedule,
 )
-from generator import envelope as safety_envelope
-from reference.cell import AXES, Actuator, FaultySensor, RecordedForce, cell_program, run_cell
-from reference.controller import (
+from fswgen import envelope as safety_envelope
+from fswgen.reference.cell import AXES, Actuator, FaultySensor, RecordedForce, cell_program, run_cell
+from fswgen.reference.controller import (
     FAULT_CORR_MISMATCH, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, LOG_COLUMNS, Y_LOGGABLE_KN,
     fault_pendant_lines,
 )
-from reference.f32 import f32, numtostr
-from reference.rapid import RapidError
+from fswgen.reference.f32 import f32, numtostr
+from fswgen.reference.rapid import RapidError
 
 TOLERANCES_FILE = Path(__file__).resolve().parent / "verify_tolerances.toml"
 RAPID_OUT = REPO_ROOT / "rapid_out"
@@ -339,7 +339,7 @@ def guard_scenarios(job: Job) -> list[tuple[str, dict, int]]:
 def _verify_guards(program, job: Job, report: Report, seed, n: int) -> None:
     from dataclasses import replace
 
-    from reference.plant import Plant
+    from fswgen.reference.plant import Plant
 
     wiring = config.wiring(job)
     base = config.plant_config(job)

@@ -20,8 +20,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Protocol
 
-from reference.f32 import f32
-from reference.rapid import Hooks, RunResult, VirtualController, load_program
+from fswgen.reference.f32 import f32
+from fswgen.reference.rapid import Hooks, RunResult, VirtualController, load_program
 
 AXES = {"x": 0, "y": 1, "z": 2}
 

@@ -22,7 +22,7 @@ import math
 from dataclasses import asdict, dataclass
 from typing import NamedTuple, Protocol
 
-from reference.f32 import f32, f32_down, f32_pow, f32_up
+from fswgen.reference.f32 import f32, f32_down, f32_pow, f32_up
 
 
 class ReferenceSignal(Protocol):

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from reference.model import DynamicModel
+from fswgen.reference.model import DynamicModel
 
 
 @dataclass(frozen=True)

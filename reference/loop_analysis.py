@@ -34,9 +34,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from reference import paper
-from reference.design import PoleSpec, design
-from reference.model import DynamicModel
+from fswgen.reference import paper
+from fswgen.reference.design import PoleSpec, design
+from fswgen.reference.model import DynamicModel
 
 HYPOTHESES = ("filtered", "raw")
 DEFAULT_RHO_MAX = 0.97
@@ -196,8 +196,8 @@ def noise_gains(ctrl, plant: LoopPlant, samples: int = 4000) -> dict:
 
 def filter_constants(R_kN2: float, q_ratio: float, lambda_per_s: float, T_s: float) -> tuple[float, float, float]:
     """(K, phi, Kf): the controller's steady-state Kalman gain, exp(-lambda T), the plant's inverse-filter gain."""
-    from reference.kalman import KalmanFilter
-    from reference.plant import steady_state_filter_gain
+    from fswgen.reference.kalman import KalmanFilter
+    from fswgen.reference.plant import steady_state_filter_gain
 
     kf = KalmanFilter(R=R_kN2, Q=q_ratio * R_kN2, lam_per_s=lambda_per_s, T_s=T_s)
     return kf.steady_state_gain(), kf.phi, steady_state_filter_gain(q_ratio)

@@ -52,7 +52,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from reference.model import DynamicModel, StaticModel
+from fswgen.reference.model import DynamicModel, StaticModel
 
 __all__ = ["PlantConfig", "Plant", "simulate_open_loop", "steady_state_filter_gain", "HYPOTHESES"]
 

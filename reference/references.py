@@ -10,7 +10,7 @@ Two evaluations of the same signal are provided:
 * ``value_f32(k)``: float32 arithmetic in a fixed, documented operation order
   (see each class). Generated RAPID code computes the reference in exactly
   this order so that the robot and the Python reference agree bit for bit.
-  All float32 rounding goes through :mod:`reference.f32`.
+  All float32 rounding goes through :mod:`fswgen.reference.f32`.
 
 Build references from a dict with :func:`make_reference`; ``to_dict()`` gives
 back a dict that ``make_reference`` accepts.
@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from reference.f32 import f32, f32_sin_deg
+from fswgen.reference.f32 import f32, f32_sin_deg
 
 __all__ = [
     "Reference",

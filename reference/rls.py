@@ -4,7 +4,7 @@ Difference equation (10), with the operating-point factor folded into the input:
     f(k) = -a1 f(k-1) - a2 f(k-2) + b1 x(k-1-nd) + b2 x(k-2-nd),
     x = v^alpha w^beta d^gamma  (the caller scales x; u = d^gamma is eq. 9).
 Because x already carries v^alpha w^beta, the identified b1, b2 exclude the
-operating-point factor, as in eq. 8 and ``reference.model.DynamicModel``.
+operating-point factor, as in eq. 8 and ``fswgen.reference.model.DynamicModel``.
 
 RLS (11)-(15): phi(k) = [-f(k-1), -f(k-2), x(k-1-nd), x(k-2-nd)]^T,
 q(k) = P phi / (1 + phi^T P phi), eta += q (y(k) - phi^T eta),
@@ -23,7 +23,7 @@ from typing import Iterable
 
 import numpy as np
 
-from reference.model import DynamicModel
+from fswgen.reference.model import DynamicModel
 
 
 @dataclass(frozen=True)

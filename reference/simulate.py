@@ -6,9 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from reference.controller import LOG_COLUMNS, Controller, ControllerParams, Sample
-from reference.metrics import tracking_metrics
-from reference.plant import Plant
+from fswgen.reference.controller import LOG_COLUMNS, Controller, ControllerParams, Sample
+from fswgen.reference.metrics import tracking_metrics
+from fswgen.reference.plant import Plant
 
 
 @dataclass

@@ -3,7 +3,7 @@
 F = C v^alpha w^beta d^gamma (6) is fitted linearly on
 ln F = ln C + alpha ln v + beta ln w + gamma ln d (7).
 Units: v in mm/s, w (spindle speed) in krpm, d in mm, F in kN, as in
-``reference.model.StaticModel``.
+``fswgen.reference.model.StaticModel``.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from reference.model import StaticModel
+from fswgen.reference.model import StaticModel
 
 _NAMES = ("v_mm_s", "spindle_krpm", "depth_mm", "force_kN")
 

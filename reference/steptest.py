@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from reference.controller import rate_limit_per_sample_mm
-from reference.f32 import f32
+from fswgen.reference.controller import rate_limit_per_sample_mm
+from fswgen.reference.f32 import f32
 
 
 @dataclass(frozen=True)

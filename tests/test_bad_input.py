@@ -1,6 +1,6 @@
 """Bad input never crashes and never loses data (issue 6, item 2).
 
-Every case goes through the real command line (``python -m generator.cli``) and must give
+Every case goes through the real command line (``python -m fswgen.cli``) and must give
 exit 2, exactly one stderr line naming the file and the key or line, no traceback, and leave
 the output it was asked to write untouched: ``generate BAD --out DIR`` keeps DIR's existing
 module byte-identical and creates nothing; ``simulate``/``run``/``identify`` create no output.
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from generator.job import DEFAULT_FORCE_MODEL_FACTOR, JOBS_DIR, KB1_MIN, force_range_kN, load_job, shipped_jobs
+from fswgen.job import DEFAULT_FORCE_MODEL_FACTOR, JOBS_DIR, KB1_MIN, force_range_kN, load_job, shipped_jobs
 
 ROOT = Path(__file__).resolve().parent.parent
 FIG7 = (JOBS_DIR / "fig7_constant.toml").read_text()
@@ -27,7 +27,7 @@ BIG = "1" + "0" * 400  # a TOML integer no float holds
 
 def cli(*args, cwd: Path) -> subprocess.CompletedProcess:
     env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
-    return subprocess.run([sys.executable, "-m", "generator.cli", *map(str, args)], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "fswgen.cli", *map(str, args)], capture_output=True,
                           text=True, cwd=cwd, env=env, timeout=120)
 
 
@@ -200,9 +200,9 @@ def test_generate_out_that_is_a_file(tmp_path):
 @pytest.fixture(scope="module")
 def logs(tmp_path_factory) -> dict[str, str]:
     """A weld log (fig7) and a step-test log (run 1) written by the rapid_out modules in the interpreter."""
-    from generator import config
-    from reference.cell import run_cell
-    from reference.rapid import load_program
+    from fswgen import config
+    from fswgen.reference.cell import run_cell
+    from fswgen.reference.rapid import load_program
 
     out = {}
     for stem in ("fig7_constant", "steptest_run1"):

@@ -6,11 +6,11 @@ import sys
 
 import pytest
 
-from reference import paper
+from fswgen.reference import paper
 
 
 def fswgen(*args):
-    return subprocess.run([sys.executable, "-m", "generator.cli", *args], capture_output=True, text=True)
+    return subprocess.run([sys.executable, "-m", "fswgen.cli", *args], capture_output=True, text=True)
 
 
 def test_design_json_prints_the_paper_gains_and_model():
@@ -72,7 +72,7 @@ def test_design_plot_writes_a_png(tmp_path):
 @pytest.mark.parametrize("seconds", ["1e-9", "0.04"])
 def test_simulate_less_than_one_sample_exit_2(seconds, tmp_path):
     """Used to end in a traceback (no samples left after skip_s); T_s = 0.1 s, so 0.04 s rounds to 0 samples."""
-    r = subprocess.run([sys.executable, "-m", "generator.cli", "simulate", "fig7_constant", "--seconds", seconds,
+    r = subprocess.run([sys.executable, "-m", "fswgen.cli", "simulate", "fig7_constant", "--seconds", seconds,
                         "--trace", str(tmp_path / "t.csv")], capture_output=True, text=True)
     assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
     assert r.stderr == f"fswgen: --seconds: {float(seconds):g} s is less than one sample (T_s = 0.1 s)\n"

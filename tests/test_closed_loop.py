@@ -1,6 +1,6 @@
-"""Closed-loop runs of the shipped jobs (generator.job -> generator.config -> reference.simulate).
+"""Closed-loop runs of the shipped jobs (fswgen.job -> fswgen.config -> fswgen.reference.simulate).
 
-Expected values: the paper's printed results (reference.paper), the job's own
+Expected values: the paper's printed results (fswgen.reference.paper), the job's own
 limits, and the lag analysis of notes/paper.md (with a perfect model the
 filtered force is the reference delayed by exactly nd samples; see
 tests/test_controller.py for the derivation).
@@ -13,10 +13,10 @@ import tomllib
 import numpy as np
 import pytest
 
-from generator import config
-from generator.job import load_job, shipped_jobs, validate
-from reference import paper
-from reference.simulate import closed_loop, trace_metrics
+from fswgen import config
+from fswgen.job import load_job, shipped_jobs, validate
+from fswgen.reference import paper
+from fswgen.reference.simulate import closed_loop, trace_metrics
 
 JOBS = ("fig7_constant", "fig8_steps", "fig9_sine")
 ND = paper.DELAY_SAMPLES
@@ -162,9 +162,9 @@ def test_critically_damped_design_job_runs():
 
 
 def test_fig8_steady_std_brackets_the_papers_107_N():
-    """Fig. 8's average std dev of 107.2 N (reference.paper.FIG8): in the steady part of each step
+    """Fig. 8's average std dev of 107.2 N (fswgen.reference.paper.FIG8): in the steady part of each step
     (after 3 s) the filtered force varies less than that and the measured force more, over seeds 0-4."""
-    from reference.metrics import segment_average_std_N
+    from fswgen.reference.metrics import segment_average_std_N
 
     job = load_job("fig8_steps")
     filt, meas = [], []

@@ -1,4 +1,4 @@
-"""Tests for reference.controller: the per-sample step of the SPC tracking controller.
+"""Tests for fswgen.reference.controller: the per-sample step of the SPC tracking controller.
 
 Expected values come from outside the code under test:
 
@@ -42,12 +42,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.signal import lfilter
 
-from reference.controller import Controller, ControllerParams
-from reference.design import PAPER_GAIN_SPEC, PoleSpec, design, gains_for_poles
-from reference.model import DynamicModel, StaticModel
-from reference.plant import Plant, PlantConfig
-from reference.references import Constant, Sinusoid, Steps, Table
-from reference.simulate import closed_loop
+from fswgen.reference.controller import Controller, ControllerParams
+from fswgen.reference.design import PAPER_GAIN_SPEC, PoleSpec, design, gains_for_poles
+from fswgen.reference.model import DynamicModel, StaticModel
+from fswgen.reference.plant import Plant, PlantConfig
+from fswgen.reference.references import Constant, Sinusoid, Steps, Table
+from fswgen.reference.simulate import closed_loop
 
 # ---------------------------------------------------------------- the paper's numbers, by hand
 T = 0.1

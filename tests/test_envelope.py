@@ -17,9 +17,9 @@ from pathlib import Path
 
 import pytest
 
-from generator import envelope as env
-from generator.cli import main
-from generator.job import JOBS_DIR, SCHEMA, JobError, load_job, shipped_jobs, validate
+from fswgen import envelope as env
+from fswgen.cli import main
+from fswgen.job import JOBS_DIR, SCHEMA, JobError, load_job, shipped_jobs, validate
 from tests.jobtoml import toml_dumps
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -185,7 +185,7 @@ def test_partial_model_file_is_refused_not_completed_with_eq16(model_text, key, 
 
 def test_identify_out_writes_every_key_a_model_file_needs():
     # the model file's required keys are what `fswgen identify --out` writes (generator/identify.py)
-    from generator.identify import model_toml
+    from fswgen.identify import model_toml
 
     rep = {"model": {"a1": -0.8, "a2": 0.01, "b1": 0.013, "b2": 0.0, "nd": 4, "T_s": 0.1, "dc_gain": 0.062,
                      "dominant_pole": 0.79},
@@ -205,7 +205,7 @@ def _special_inputs(tmp_path: Path) -> list[tuple[str, Path]]:
 def test_fifo_or_dev_zero_as_job_is_one_line_and_quick(tmp_path):
     for name, path in _special_inputs(tmp_path):
         # a subprocess with a timeout: a hang fails the test instead of stopping the suite
-        r = subprocess.run([sys.executable, "-m", "generator.cli", "design", str(path)], capture_output=True,
+        r = subprocess.run([sys.executable, "-m", "fswgen.cli", "design", str(path)], capture_output=True,
                            text=True, cwd=ROOT, timeout=60)
         assert r.returncode == 2, (name, r.stderr)
         assert r.stderr.count("\n") == 1 and f"{path}: cannot read: not a regular file" in r.stderr, (name, r.stderr)
@@ -215,7 +215,7 @@ def test_fifo_or_dev_zero_as_model_file_is_one_line_and_quick(tmp_path):
     for name, path in _special_inputs(tmp_path):
         job = tmp_path / f"j_{name}.toml"
         job.write_text(JOB_WITH_MODEL.replace("m.toml", str(path)))
-        r = subprocess.run([sys.executable, "-m", "generator.cli", "design", str(job)], capture_output=True,
+        r = subprocess.run([sys.executable, "-m", "fswgen.cli", "design", str(job)], capture_output=True,
                            text=True, cwd=ROOT, timeout=60)
         assert r.returncode == 2, (name, r.stderr)
         assert r.stderr.count("\n") == 1 and f"{path}: cannot read: not a regular file" in r.stderr, (name, r.stderr)

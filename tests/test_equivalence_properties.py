@@ -5,8 +5,8 @@ design (tau/wn/zeta or explicit stable poles), model (stable open-loop poles, b2
 with a minimum-phase zero, nd 0..8), filter, reference of every kind inside the force range the
 model gives at the depth limits, preview 0..nd, limits inside [4.17, 4.8] with a random rate,
 plant noise/ripple/offset/gain/seed/hypothesis, path correction mode/axis/sign, target irc5 or
-s4c, and a weld path of 100-300 samples. It is written as TOML, loaded with generator.job,
-rendered with generator.render.render, written, and checked with verify_module: the module must
+s4c, and a weld path of 100-300 samples. It is written as TOML, loaded with fswgen.job,
+rendered with fswgen.render.render, written, and checked with verify_module: the module must
 equal the float32 reference bit for bit (replay and closed loop, and verify's further stages);
 near the shipped jobs also the float64 reference within generator/verify_tolerances.toml (those
 tolerances are too tight for some random designs: measured cases in the first property's doc).
@@ -24,12 +24,12 @@ from jobtoml import toml_dumps
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from generator import config
-from generator.job import load_job
-from generator.render import REPO_ROOT, render
-from generator.verify import verify_module
-from reference.controller import LOG_COLUMNS
-from reference.simulate import closed_loop
+from fswgen import config
+from fswgen.job import load_job
+from fswgen.render import REPO_ROOT, render
+from fswgen.verify import verify_module
+from fswgen.reference.controller import LOG_COLUMNS
+from fswgen.reference.simulate import closed_loop
 
 BASE = tomllib.loads((REPO_ROOT / "generator" / "jobs" / "fig7_constant.toml").read_text(encoding="utf-8"))
 T_S = 0.1
@@ -161,7 +161,7 @@ def weld_jobs(draw, near_shipped: bool = False):
 def _write(raw: dict, tmp: Path) -> tuple[Path, Path]:
     job_path = tmp / "prop_job.toml"
     job_path.write_text(toml_dumps(raw), encoding="utf-8")
-    job = load_job(job_path)  # generator.job.validate on the file's contents
+    job = load_job(job_path)  # fswgen.job.validate on the file's contents
     mod = tmp / "prop_job.mod"
     mod.write_text(render(job), encoding="latin-1")
     return mod, job_path
@@ -280,7 +280,7 @@ def test_verify_names_a_guard_that_trips_in_the_nominal_run(tmp_path):
 
 
 def test_subnormal_model_coefficient_is_refused_naming_its_key(tmp_path):
-    from generator.job import JobError
+    from fswgen.job import JobError
 
     raw = {s: dict(v) for s, v in BASE.items()}
     raw["model"] = {"a1": -0.5, "a2": 5.87747e-39, "b1": 0.0270397}

@@ -15,15 +15,15 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from jobtoml import toml_dumps
 
-import generator.verify as V
-from generator import config
-from generator.job import load_job
-from generator.logs import parse_log
-from generator.render import REPO_ROOT, render
-from generator.verify import verify_module
-from reference.cell import cell_program, run_cell
-from reference.plant import Plant
-from reference.simulate import closed_loop
+import fswgen.verify as V
+from fswgen import config
+from fswgen.job import load_job
+from fswgen.logs import parse_log
+from fswgen.render import REPO_ROOT, render
+from fswgen.verify import verify_module
+from fswgen.reference.cell import cell_program, run_cell
+from fswgen.reference.plant import Plant
+from fswgen.reference.simulate import closed_loop
 
 JOBS = REPO_ROOT / "generator" / "jobs"
 FIG7 = tomllib.loads((JOBS / "fig7_constant.toml").read_text(encoding="utf-8"))
@@ -209,7 +209,7 @@ def test_envelope_numbers_come_from_the_job():
     raw["robot"]["start_mm"] = [0.0, 0.0, 12.5]
     raw["robot"]["end_mm"] = [200.0, 0.0, 12.5]
     raw["robot"]["plunge_speed_mm_s"] = 0.2  # the envelope: a plunge no faster than the depth rate
-    from generator.job import validate
+    from fswgen.job import validate
 
     env = V.envelope(validate(raw, JOBS / "fig7_constant.toml"))
     assert (env.depth_min_mm, env.depth_max_mm, env.plate_mm, env.sign) == (4.3, 4.7, 12.5, -1)

@@ -24,7 +24,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from reference.rapid import (Hooks, RapidRuntimeError, RapidSemanticError, RapidSyntaxError, UnsupportedConstruct,
+from fswgen.reference.rapid import (Hooks, RapidRuntimeError, RapidSemanticError, RapidSyntaxError, UnsupportedConstruct,
                              VirtualController, load_program)
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -334,7 +334,7 @@ def test_fuzzed_modules_through_fswgen_run(tmp_path):
     for k, (name, text) in enumerate(_cli_examples()):
         path = tmp_path / f"{k}_{name}"
         path.write_text(text, encoding="latin-1")
-        r = subprocess.run([sys.executable, "-m", "generator.cli", "run", path.name], capture_output=True, text=True,
+        r = subprocess.run([sys.executable, "-m", "fswgen.cli", "run", path.name], capture_output=True, text=True,
                            cwd=tmp_path, env=env, timeout=120)
         assert r.returncode in (0, 1, 2), r.stderr
         assert "Traceback" not in r.stderr, r.stderr

@@ -10,13 +10,13 @@ import tomllib
 import numpy as np
 import pytest
 
-from generator import __version__, config
-from generator.cli import main
-from generator.generate import DEFAULT_OUT
-from generator.job import JOBS_DIR, JobError, load_job, validate
-from generator.render import LOG_DECIMALS, REPO_ROOT, log_pieces, render, steptest_depths_f32
-from reference.controller import LOG_COLUMNS
-from reference.paper import TABLE1
+from fswgen import __version__, config
+from fswgen.cli import main
+from fswgen.generate import DEFAULT_OUT
+from fswgen.job import JOBS_DIR, JobError, load_job, validate
+from fswgen.render import LOG_DECIMALS, REPO_ROOT, log_pieces, render, steptest_depths_f32
+from fswgen.reference.controller import LOG_COLUMNS
+from fswgen.reference.paper import TABLE1
 
 RAW = {stem: tomllib.loads((JOBS_DIR / f"{stem}.toml").read_text())
        for stem in ("fig7_constant", "fig8_steps", "fig9_sine", "steptest_run1")}
@@ -389,7 +389,7 @@ def test_cli_generate_check_and_atomicity(tmp_path, capsys):
 
 
 def test_cli_generate_check_passes_on_the_committed_modules():
-    r = subprocess.run([sys.executable, "-m", "generator.cli", "generate", "--check"], capture_output=True,
+    r = subprocess.run([sys.executable, "-m", "fswgen.cli", "generate", "--check"], capture_output=True,
                        text=True, cwd=REPO_ROOT)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "16 module(s)" in r.stdout
@@ -398,7 +398,7 @@ def test_cli_generate_check_passes_on_the_committed_modules():
 def test_cli_bad_job_exit_2_one_line(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text((JOBS_DIR / "steptest_run2.toml").read_text() + "\n[filter]\nR_kN2 = 0.01\n")
-    r = subprocess.run([sys.executable, "-m", "generator.cli", "generate", "--out", str(tmp_path), str(bad)],
+    r = subprocess.run([sys.executable, "-m", "fswgen.cli", "generate", "--out", str(tmp_path), str(bad)],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert r.stderr.strip().endswith("bad.toml: filter: not used by a job of kind 'steptest'")
@@ -409,7 +409,7 @@ def test_written_files_get_the_ordinary_mode(tmp_path):
     import os
     import stat
 
-    from generator.files import write_atomic
+    from fswgen.files import write_atomic
 
     umask = os.umask(0o022)
     try:

@@ -9,10 +9,10 @@ import sys
 
 import pytest
 
-from generator.files import write_atomic
-from generator.generate import DEFAULT_OUT
-from generator.job import load_job, shipped_jobs
-from generator.render import render
+from fswgen.files import write_atomic
+from fswgen.generate import DEFAULT_OUT
+from fswgen.job import load_job, shipped_jobs
+from fswgen.render import render
 
 JOBS = shipped_jobs()
 

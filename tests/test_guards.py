@@ -6,13 +6,13 @@ from dataclasses import replace
 
 import pytest
 
-from generator import config
-from generator.job import JOBS_DIR, load_job, validate
-from generator.logs import parse_log
-from generator.render import render
-from reference.cell import run_cell
-from reference.plant import Plant
-from reference.rapid import load_program
+from fswgen import config
+from fswgen.job import JOBS_DIR, load_job, validate
+from fswgen.logs import parse_log
+from fswgen.render import render
+from fswgen.reference.cell import run_cell
+from fswgen.reference.plant import Plant
+from fswgen.reference.rapid import load_program
 
 JOB = load_job("fig7_constant")
 PROGRAM = load_program((JOBS_DIR.parent.parent / "rapid_out" / "fig7_constant.mod").read_text(), "fig7_constant.mod")

@@ -8,12 +8,12 @@ from pathlib import Path
 
 import pytest
 
-from generator import config
-from generator.cli import main
-from generator.identify import identify
-from generator.job import load_job
-from reference.cell import run_cell
-from reference.rapid import load_program
+from fswgen import config
+from fswgen.cli import main
+from fswgen.identify import identify
+from fswgen.job import load_job
+from fswgen.reference.cell import run_cell
+from fswgen.reference.rapid import load_program
 
 ROOT = Path(__file__).resolve().parent.parent
 EQ16_DC, EQ16_POLE = 6.10e-2, 0.787

@@ -15,8 +15,8 @@ import math
 import numpy as np
 import pytest
 
-from reference.kalman import KalmanFilter, filter_series, measurement_variance
-from reference.paper import KALMAN_Q_RATIO, SAMPLE_PERIOD_S
+from fswgen.reference.kalman import KalmanFilter, filter_series, measurement_variance
+from fswgen.reference.paper import KALMAN_Q_RATIO, SAMPLE_PERIOD_S
 
 
 def test_measurement_variance_hand_example():

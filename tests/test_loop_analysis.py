@@ -1,5 +1,5 @@
 """reference/loop_analysis.py against independent computations: a state-space matrix built by running one
-sample of reference.controller.Controller and reference.plant.Plant on unit vectors, a dense frequency sweep
+sample of fswgen.reference.controller.Controller and fswgen.reference.plant.Plant on unit vectors, a dense frequency sweep
 of L from the review's closed form, python-control, and the figures printed in issue 10."""
 
 from __future__ import annotations
@@ -13,13 +13,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from generator import config
-from generator.job import load_job
-from generator.robustness import _without_guards
-from reference import paper
-from reference.controller import Controller
-from reference.design import PAPER_GAIN_SPEC, PoleSpec, design
-from reference.loop_analysis import (
+from fswgen import config
+from fswgen.job import load_job
+from fswgen.robustness import _without_guards
+from fswgen.reference import paper
+from fswgen.reference.controller import Controller
+from fswgen.reference.design import PAPER_GAIN_SPEC, PoleSpec, design
+from fswgen.reference.loop_analysis import (
     LoopPlant,
     PlantSetOptions,
     characteristic_polynomial,
@@ -35,9 +35,9 @@ from reference.loop_analysis import (
     tracking_response,
     worst_case,
 )
-from reference.model import DynamicModel, StaticModel
-from reference.plant import Plant, PlantConfig
-from reference.references import make_reference
+from fswgen.reference.model import DynamicModel, StaticModel
+from fswgen.reference.plant import Plant, PlantConfig
+from fswgen.reference.references import make_reference
 
 EQ16 = DynamicModel(**paper.EQ16)
 ROBUST = PoleSpec(1.5, 8.0, 1.0)
@@ -310,7 +310,7 @@ def test_noise_gains_against_review():
 def test_pi_loop_by_hand():
     # PI with Kp = 0, Ki = 0.3: C = 0.3 z / (z - 1); plant f = z^-2 u (K = 1 and phi = 0: no filter lag);
     # 1 + C P = 0 <=> (z - 1) z^2 + 0.3 z = 0 <=> z (z^2 - z + 0.3) = 0: |z| = sqrt(0.3)
-    from reference.loop_analysis import PolyController
+    from fswgen.reference.loop_analysis import PolyController
 
     c = pi_controller(0.0, 0.3, kalman_gain=1.0, kalman_phi=0.0)
     p = LoopPlant(0.0, 0.0, 0.0, 1.0, 0, "raw")  # (b1 z + b2)/(z^2) with b2 = 1: z^-2 u

@@ -1,4 +1,4 @@
-"""Tests for reference.metrics with hand-computed examples and closed-form second-order responses."""
+"""Tests for fswgen.reference.metrics with hand-computed examples and closed-form second-order responses."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from reference.metrics import reference_segments, segment_average_std_N, step_metrics, tracking_metrics
+from fswgen.reference.metrics import reference_segments, segment_average_std_N, step_metrics, tracking_metrics
 
 T = 0.1
 

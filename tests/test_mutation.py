@@ -39,13 +39,13 @@ from pathlib import Path
 import pytest
 from jobtoml import toml_dumps
 
-import generator.verify as V
-from generator import config
-from generator.job import load_job
-from generator.render import REPO_ROOT, render
-from generator.verify import VerifyInputError, verify_module
-from reference.cell import RecordedForce, run_cell
-from reference.rapid import RapidError, RapidRuntimeError, load_program
+import fswgen.verify as V
+from fswgen import config
+from fswgen.job import load_job
+from fswgen.render import REPO_ROOT, render
+from fswgen.verify import VerifyInputError, verify_module
+from fswgen.reference.cell import RecordedForce, run_cell
+from fswgen.reference.rapid import RapidError, RapidRuntimeError, load_program
 
 FIG7_JOB = REPO_ROOT / "generator" / "jobs" / "fig7_constant.toml"
 
@@ -302,7 +302,7 @@ _REPLAY_CACHE: dict = {}
 def replay_problem(text: str, job_path: Path) -> str | None:
     """verify's stage 1 alone (replay of the reference run's force), with the reference run cached.
 
-    The same calls as generator.verify._verify_weld's stage 1: a problem found here is a problem
+    The same calls as fswgen.verify._verify_weld's stage 1: a problem found here is a problem
     verify_module reports (a few are cross-checked below). None also when verify's internals are
     not what this expects: the caller then runs the whole verify_module.
     """

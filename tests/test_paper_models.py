@@ -25,8 +25,8 @@ import control
 import numpy as np
 import pytest
 
-from reference.model import DynamicModel
-from reference.paper import (
+from fswgen.reference.model import DynamicModel
+from fswgen.reference.paper import (
     EQ16,
     EQ16_DC_GAIN,
     EQ16_GAIN_BELOW_C_PCT,

@@ -1,4 +1,4 @@
-"""Tests for reference.plant: expected values from closed forms, scipy.signal.lfilter and FFTs."""
+"""Tests for fswgen.reference.plant: expected values from closed forms, scipy.signal.lfilter and FFTs."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from scipy.signal import lfilter
 
-from reference import paper
-from reference.model import DynamicModel, StaticModel
-from reference.plant import Plant, PlantConfig, simulate_open_loop, steady_state_filter_gain
+from fswgen.reference import paper
+from fswgen.reference.model import DynamicModel, StaticModel
+from fswgen.reference.plant import Plant, PlantConfig, simulate_open_loop, steady_state_filter_gain
 
 MODEL = DynamicModel(**paper.EQ16, T_s=paper.SAMPLE_PERIOD_S)
 STATIC = StaticModel(**paper.STATIC)

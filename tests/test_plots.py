@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from generator.cli import main
-from generator.job import load_job
-from generator.plots import plot_design
-from generator.robustness import design_responses
+from fswgen.cli import main
+from fswgen.job import load_job
+from fswgen.plots import plot_design
+from fswgen.robustness import design_responses
 
 
 def test_design_plot_deterministic(tmp_path):

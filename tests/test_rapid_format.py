@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from generator.rapid_format import (
+from fswgen.rapid_format import (
     DuplicateNameError,
     RapidFormatError,
     check_identifier,

@@ -3,7 +3,7 @@
 import re
 from pathlib import Path
 
-from generator.job import SCHEMA, schema_markdown
+from fswgen.job import SCHEMA, schema_markdown
 
 README = (Path(__file__).resolve().parent.parent / "README.md").read_text()
 

@@ -7,12 +7,12 @@ from pathlib import Path
 
 import pytest
 
-from generator import config
-from generator.cli import main
-from generator.job import load_job
-from generator.replay import replay, tolerances
-from reference.cell import run_cell
-from reference.rapid import load_program
+from fswgen import config
+from fswgen.cli import main
+from fswgen.job import load_job
+from fswgen.replay import replay, tolerances
+from fswgen.reference.cell import run_cell
+from fswgen.reference.rapid import load_program
 
 ROOT = Path(__file__).resolve().parent.parent
 

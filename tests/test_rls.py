@@ -1,7 +1,7 @@
 """RLS identification of the dynamic model, eqs. 10-15.
 
 Data are simulated from known [a1 a2 b1 b2] with eq. 10 written out here
-(independent of reference.rls), driven by a depth sequence like Fig. 3
+(independent of fswgen.reference.rls), driven by a depth sequence like Fig. 3
 (5 segments of 10 s at T = 0.1 s between 4.19 and 4.72 mm, first = fifth,
 second = fourth) converted to x = v^alpha w^beta d^gamma at run 1
 (v = 2.6 mm/s, w = 1.6 krpm), plus a +-0.02 mm PRBS dither.
@@ -24,9 +24,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from reference.model import DynamicModel
-from reference.paper import EQ16, STATIC, TABLE2, TABLE2_AVERAGE
-from reference.rls import RLSResult, average_models, rls_identify
+from fswgen.reference.model import DynamicModel
+from fswgen.reference.paper import EQ16, STATIC, TABLE2, TABLE2_AVERAGE
+from fswgen.reference.rls import RLSResult, average_models, rls_identify
 
 EQ16_ETA = (EQ16["a1"], EQ16["a2"], EQ16["b1"], EQ16["b2"])
 RUN1 = TABLE2[1]  # poles 0.852, -0.110 (stable, well separated)

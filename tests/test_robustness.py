@@ -8,12 +8,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from generator import config
-from generator.cli import main
-from generator.job import load_job
-from generator.robustness import _without_guards, robustness, table_markdown
-from reference import paper
-from reference.model import DynamicModel
+from fswgen import config
+from fswgen.cli import main
+from fswgen.job import load_job
+from fswgen.robustness import _without_guards, robustness, table_markdown
+from fswgen.reference import paper
+from fswgen.reference.model import DynamicModel
 
 
 @pytest.fixture(scope="module")
@@ -52,10 +52,10 @@ def test_linear_loop_with_delay_error(nd_plant, hypothesis, grows):
     # no limits, a 1 N reference step from the steady state: the error decays on the exact
     # model and grows exponentially with one sample of delay error under the filtered hypothesis
     # (about x3 per 4 s); under raw the filter's pole in the loop keeps it stable
-    from reference.controller import Controller
-    from reference.plant import Plant, PlantConfig
-    from reference.references import make_reference
-    from reference.simulate import closed_loop
+    from fswgen.reference.controller import Controller
+    from fswgen.reference.plant import Plant, PlantConfig
+    from fswgen.reference.references import make_reference
+    from fswgen.reference.simulate import closed_loop
 
     job = load_job("fig7_constant")
     st, m = job.static_model(), DynamicModel(**paper.EQ16)
@@ -181,7 +181,7 @@ def test_design_robust_on_an_identified_model_job(tmp_path, capsys):
     # robust job designed on it passes its own check (the search guarantees worst <= rho_max - 0.005)
     import tomllib
 
-    from generator.job import JOBS_DIR
+    from fswgen.job import JOBS_DIR
     from tests.jobtoml import toml_dumps
 
     raw = tomllib.loads((JOBS_DIR / "fig7_robust.toml").read_text())

@@ -12,9 +12,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from reference.model import StaticModel
-from reference.paper import STATIC
-from reference.static_fit import fit_static_model, fit_static_model_report
+from fswgen.reference.model import StaticModel
+from fswgen.reference.paper import STATIC
+from fswgen.reference.static_fit import fit_static_model, fit_static_model_report
 
 TRUE = StaticModel(**STATIC)
 

@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from generator.render import REPO_ROOT
-from generator.verify import default_modules, verify_module
-from reference.controller import LOG_COLUMNS
+from fswgen.render import REPO_ROOT
+from fswgen.verify import default_modules, verify_module
+from fswgen.reference.controller import LOG_COLUMNS
 
 FIG7_MOD = REPO_ROOT / "rapid_out" / "fig7_constant.mod"
 FIG7_JOB = REPO_ROOT / "generator" / "jobs" / "fig7_constant.toml"
@@ -36,7 +36,7 @@ WELD_SAMPLES.update({"fig7_robust": 917, "fig8_robust": 769, "fig9_robust": 917}
 
 
 def fswgen(*args, cwd=REPO_ROOT):
-    return subprocess.run([sys.executable, "-m", "generator.cli", *map(str, args)],
+    return subprocess.run([sys.executable, "-m", "fswgen.cli", *map(str, args)],
                           capture_output=True, text=True, cwd=cwd)
 
 

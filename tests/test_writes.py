@@ -22,9 +22,9 @@ from pathlib import Path
 
 import pytest
 
-from generator.cli import main
-from generator.files import OutputPathError, check_output_dir, check_output_file, write_atomic
-from generator.job import JOBS_DIR
+from fswgen.cli import main
+from fswgen.files import OutputPathError, check_output_dir, check_output_file, write_atomic
+from fswgen.job import JOBS_DIR
 
 ROOT = Path(__file__).resolve().parent.parent
 CHECKOUT_OUT = ROOT / "rapid_out"
@@ -36,7 +36,7 @@ assert FIG7_EDITED != FIG7_JOB
 def cli(*args, cwd: Path, timeout: float = 120, **kw) -> subprocess.CompletedProcess:
     env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""),
            "PYTHONDONTWRITEBYTECODE": "1"}
-    return subprocess.run([sys.executable, "-m", "generator.cli", *map(str, args)], capture_output=True, text=True,
+    return subprocess.run([sys.executable, "-m", "fswgen.cli", *map(str, args)], capture_output=True, text=True,
                           cwd=cwd, env=env, timeout=timeout, **kw)
 
 

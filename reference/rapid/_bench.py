@@ -1,6 +1,6 @@
 """Measure interpreter speed: timer traps per second for a ~60-statement controller trap.
 
-    python -m reference.rapid._bench [n_traps]
+    python -m fswgen.reference.rapid._bench [n_traps]
 
 The trap resembles a discrete force controller: read a sensor, scale, filter, a difference
 equation over coefficient and history arrays, saturation with IF/ELSE, a path correction and
@@ -121,7 +121,7 @@ ENDMODULE
 
 
 def main(n: int = 20000) -> float:
-    from reference.rapid import Hooks, VirtualController, load_program
+    from fswgen.reference.rapid import Hooks, VirtualController, load_program
 
     t0 = time.perf_counter()
     prog = load_program(BENCH_MOD.replace("NTRAPS", str(n)), "bench.mod")

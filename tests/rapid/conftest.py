@@ -2,7 +2,7 @@ import textwrap
 
 import pytest
 
-from reference.rapid import Hooks, VirtualController, load_program
+from fswgen.reference.rapid import Hooks, VirtualController, load_program
 
 
 class Runner:

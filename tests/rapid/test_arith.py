@@ -5,7 +5,7 @@ import struct
 import numpy as np
 import pytest
 
-from reference.rapid import RapidRuntimeError
+from fswgen.reference.rapid import RapidRuntimeError
 
 f32 = np.float32
 
@@ -153,7 +153,7 @@ def test_operator_priority(rapid):
 
 
 def test_ambiguous_not_and_xor_are_rejected(rapid):
-    from reference.rapid import UnsupportedConstruct
+    from fswgen.reference.rapid import UnsupportedConstruct
     with pytest.raises(UnsupportedConstruct) as ei:
         rapid.load("VAR bool a;\nVAR bool b;\nPROC main()\n  a := NOT a AND b;\nENDPROC")
     assert str(ei.value).startswith("t.mod:5:")
@@ -233,7 +233,7 @@ def test_math_builtins_degrees_and_rounding(rapid):
 
 
 def test_min_max_irc5_only(rapid):
-    from reference.rapid import UnsupportedConstruct
+    from fswgen.reference.rapid import UnsupportedConstruct
     vc, _ = rapid("""
         VAR num a;
         VAR num b;

@@ -1,7 +1,7 @@
 """Statements, routines, parameters, ERROR handlers."""
 import pytest
 
-from reference.rapid import RapidRuntimeError
+from fswgen.reference.rapid import RapidRuntimeError
 
 
 def test_for_step_and_default_step(rapid):
@@ -25,7 +25,7 @@ def test_for_step_and_default_step(rapid):
 
 
 def test_for_variable_is_read_only(rapid):
-    from reference.rapid import RapidSemanticError
+    from fswgen.reference.rapid import RapidSemanticError
     with pytest.raises(RapidSemanticError, match="FOR loop variable 'i' cannot be changed"):
         rapid.load("PROC main()\n  FOR i FROM 1 TO 2 DO\n    i := 3;\n  ENDFOR\nENDPROC")
 

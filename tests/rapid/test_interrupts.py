@@ -1,7 +1,7 @@
 """Simulated clock, motions, timer interrupts, trap cost model, hooks."""
 import pytest
 
-from reference.rapid import Hooks, RapidRuntimeError
+from fswgen.reference.rapid import Hooks, RapidRuntimeError
 
 COUNTER = """
     VAR intnum t1;
@@ -241,7 +241,7 @@ def test_hooks_analog_input_output_corr_trap(rapid):
 
 
 def test_undeclared_signal_is_a_load_error(rapid):
-    from reference.rapid import RapidSemanticError
+    from fswgen.reference.rapid import RapidSemanticError
     with pytest.raises(RapidSemanticError) as ei:
         rapid("VAR num f;\nPROC main()\n  f := AInput(ai_x);\nENDPROC", signals={"ai_y": "ai"})
     assert str(ei.value) == "t.mod:4:15: semantic error: undeclared signal 'ai_x'"
@@ -274,7 +274,7 @@ def test_corr_moves_tcp_on_corr_path(rapid):
           ITimer 0.5, t1;
           MoveL p1, v100, fine, tool0 \\Corr;
         ENDPROC"""
-    from reference.rapid import VirtualController
+    from fswgen.reference.rapid import VirtualController
     prog = rapid.load(src)
     vc = VirtualController(prog, signals={"ai_f": "ai"}, hooks=Hooks(analog_input=ai))
     Plant.vc = vc

@@ -3,9 +3,9 @@ from pathlib import Path
 
 import pytest
 
-from reference.rapid import (RapidError, RapidSemanticError, RapidSyntaxError,
+from fswgen.reference.rapid import (RapidError, RapidSemanticError, RapidSyntaxError,
                              UnsupportedConstruct, load_program, parse_module, run_file)
-from reference.rapid import ast as A
+from fswgen.reference.rapid import ast as A
 
 PROGRAMS = Path(__file__).parent / "programs"
 

@@ -3,7 +3,7 @@ import time
 
 import pytest
 
-from reference.rapid import Hooks, RapidSemanticError, VirtualController
+from fswgen.reference.rapid import Hooks, RapidSemanticError, VirtualController
 
 
 def test_trynext_skips_compound_statements_whose_condition_fails(rapid):
@@ -125,7 +125,7 @@ def test_parameter_alternatives_and_present_on_byref(rapid):
 
 
 def test_absent_optional_parameter_read_is_an_error(rapid):
-    from reference.rapid import RapidRuntimeError
+    from fswgen.reference.rapid import RapidRuntimeError
     with pytest.raises(RapidRuntimeError, match="ERR_NOTPRES"):
         rapid("PROC P(\\num a)\n  TPWrite \"\" \\Num:=a;\nENDPROC\nPROC main()\n  P;\nENDPROC")
 
@@ -150,7 +150,7 @@ def test_incremental_correction_mode(rapid):
 
 
 def test_600_traps_well_under_a_second(rapid):
-    from reference.rapid._bench import BENCH_MOD
+    from fswgen.reference.rapid._bench import BENCH_MOD
     prog = rapid.load(BENCH_MOD.replace("NTRAPS", "600"), "bench.mod")
     vc = VirtualController(prog, files_dir=rapid.tmp_path, signals={"ai_force": "ai"},
                            hooks=Hooks(analog_input=lambda n, t: 400.0 + t))
