@@ -11,10 +11,11 @@ import json
 import sys
 from pathlib import Path
 
-from fswgen import __version__, generate, identify, replay, robustness, runcmd
+from fswgen import __version__, generate, identify, init_project, replay, robustness, runcmd
 from fswgen.files import OutputPathError, check_output_dir, check_output_file
 from fswgen.job import JobError, load_job
 from fswgen.logs import LogError
+from fswgen.project import ProjectError
 
 DEFAULT_JOB = "fig7_constant"
 
@@ -243,6 +244,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--plot", help="write a Fig. 7-9 style plot to this PNG file")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=cmd_simulate)
+    init_project.register(sub)
     generate.register(sub)
     runcmd.register(sub)
     identify.register(sub)
@@ -261,7 +263,7 @@ def main(argv: list[str] | None = None) -> int:
     except JobError as exc:
         print(f"fswgen: {exc}", file=sys.stderr)
         return 2
-    except (UsageError, runcmd.RunInputError, LogError, OutputPathError) as exc:
+    except (UsageError, runcmd.RunInputError, LogError, OutputPathError, ProjectError) as exc:
         print(f"fswgen: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:
@@ -282,6 +284,7 @@ OUTPUTS = {
     "robustness": {"plot": "file"},
     "identify": {"out": "file", "plot": "folder"},
     "generate": {"out": "folder"},
+    "init": {"dir": "folder"},
 }
 
 

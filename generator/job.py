@@ -18,11 +18,11 @@ from typing import Any
 from fswgen import envelope as env
 from fswgen.envelope import EnvelopeError
 from fswgen.files import InputFileError, read_input_text
+from fswgen.project import JOBS_DIR, shown
 from fswgen.reference import paper
 from fswgen.reference.design import Design, DesignError, PoleSpec, design
 from fswgen.reference.model import DynamicModel, StaticModel
 
-JOBS_DIR = Path(__file__).resolve().parent / "jobs"
 
 REQUIRED = object()
 FLT32_MAX = 3.4028234663852886e38
@@ -261,10 +261,7 @@ class Job:
     @property
     def display_path(self) -> str:
         """The path relative to the working directory when inside it (stable output)."""
-        try:
-            return self.path.resolve().relative_to(Path.cwd().resolve()).as_posix()
-        except ValueError:
-            return self.path.as_posix()
+        return shown(self.path)
 
     @property
     def stem(self) -> str:

@@ -16,15 +16,14 @@ Contract with reference/controller.py: the weld module's constants are
 from __future__ import annotations
 
 import textwrap
-from pathlib import Path
-
 import jinja2
 
 from fswgen.reference.controller import FAULT_MESSAGES, GUARD_STOPPED_MESSAGE, Y_LOGGABLE_KN, Y_UNREADABLE_KN
 from fswgen.reference.steptest import StepSchedule
 
-from fswgen import __version__, config
+from fswgen import __version__, config, project
 from fswgen.job import Job, JobError, steptest_initial_depth_mm
+from fswgen.project import templates_dir
 from fswgen.rapid_format import (
     MAX_STRING,
     TARGETS,
@@ -38,8 +37,6 @@ from fswgen.rapid_format import (
 from fswgen.reference import references as refs
 from fswgen.reference.controller import LOG_COLUMNS, rate_limit_per_sample_mm
 
-REPO_ROOT = Path(__file__).resolve().parent.parent
-TEMPLATES_DIR = REPO_ROOT / "templates"
 
 #: decimals of NumToStr per logged column (weld and step-test modules)
 LOG_DECIMALS = {
@@ -89,7 +86,7 @@ def environment() -> jinja2.Environment:
     global _ENV
     if _ENV is None:
         env = jinja2.Environment(
-            loader=jinja2.FileSystemLoader(str(TEMPLATES_DIR)),
+            loader=jinja2.FileSystemLoader(str(templates_dir())),
             undefined=jinja2.StrictUndefined,
             trim_blocks=True,
             lstrip_blocks=True,
@@ -109,11 +106,8 @@ class RenderError(RuntimeError):
 
 # --------------------------------------------------------------------------- helpers
 def job_label(job: Job) -> str:
-    """The job file as written in the header: relative to the repository when inside it."""
-    try:
-        return job.path.resolve().relative_to(REPO_ROOT).as_posix()
-    except ValueError:
-        return job.display_path
+    """The job file as written in the header: relative to its project (fswgen.project.job_label)."""
+    return project.job_label(job.path)
 
 
 def _err(job: Job, key: str, exc: Exception) -> JobError:
@@ -462,7 +456,10 @@ def render(job: Job) -> str:
     """The module text of a job. JobError for a job the target cannot express."""
     kind = job.kind
     ctx = weld_context(job) if kind == "weld" else steptest_context(job)
-    text = environment().get_template(TEMPLATE_OF_KIND[kind]).render(**ctx)
+    try:
+        text = environment().get_template(TEMPLATE_OF_KIND[kind]).render(**ctx)
+    except jinja2.TemplateNotFound as exc:  # an installation without its data files
+        raise RenderError(f"{templates_dir() / exc.name}: cannot read: no such template") from None
     target = ctx["target"]
     try:
         declared = scan_identifiers(text, target)

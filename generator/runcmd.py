@@ -8,6 +8,7 @@ from pathlib import Path
 
 from fswgen import config
 from fswgen.job import load_job
+from fswgen.project import shown
 from fswgen.reference.cell import run_cell
 from fswgen.reference.rapid import RapidRuntimeError, RapidSyntaxError, VirtualController, load_program
 
@@ -27,7 +28,7 @@ def register(sub) -> None:
     r.set_defaults(func=cmd_run)
 
     v = sub.add_parser("verify", help="run modules in the interpreter and compare with the reference model")
-    v.add_argument("modules", nargs="*", help="default: every module in rapid_out/")
+    v.add_argument("modules", nargs="*", help="default: every module in the project's output folder (rapid_out/)")
     v.add_argument("--job", help="compare against this job instead of the one in the module header")
     v.add_argument("--seed", type=int, help="plant noise seed (default: the job's)")
     v.add_argument("--json", action="store_true")
@@ -130,11 +131,11 @@ def _plot_log(result, job, out: Path, module: Path) -> None:
 
 
 def cmd_verify(args) -> int:
-    from fswgen.verify import VerifyInputError, default_modules, verify_module
+    from fswgen.verify import VerifyInputError, default_modules, default_out_dir, verify_module
 
     modules = [Path(m) for m in args.modules] or default_modules()
     if not modules:
-        raise RunInputError("no modules to verify (rapid_out/ is empty)")
+        raise RunInputError(f"no modules to verify ({shown(default_out_dir())}/ is empty)")
     reports, stopped = [], []
     for m in modules:
         try:

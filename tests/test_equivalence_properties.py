@@ -26,7 +26,8 @@ from hypothesis import strategies as st
 
 from fswgen import config
 from fswgen.job import load_job
-from fswgen.render import REPO_ROOT, render
+from checkout import REPO_ROOT
+from fswgen.render import render
 from fswgen.verify import verify_module
 from fswgen.reference.controller import LOG_COLUMNS
 from fswgen.reference.simulate import closed_loop

@@ -19,7 +19,8 @@ import fswgen.verify as V
 from fswgen import config
 from fswgen.job import load_job
 from fswgen.logs import parse_log
-from fswgen.render import REPO_ROOT, render
+from checkout import REPO_ROOT
+from fswgen.render import render
 from fswgen.verify import verify_module
 from fswgen.reference.cell import cell_program, run_cell
 from fswgen.reference.plant import Plant

@@ -10,11 +10,11 @@ import tomllib
 import numpy as np
 import pytest
 
+from checkout import RAPID_OUT, REPO_ROOT
 from fswgen import __version__, config
 from fswgen.cli import main
-from fswgen.generate import DEFAULT_OUT
 from fswgen.job import JOBS_DIR, JobError, load_job, validate
-from fswgen.render import LOG_DECIMALS, REPO_ROOT, log_pieces, render, steptest_depths_f32
+from fswgen.render import LOG_DECIMALS, log_pieces, render, steptest_depths_f32
 from fswgen.reference.controller import LOG_COLUMNS
 from fswgen.reference.paper import TABLE1
 
@@ -158,12 +158,12 @@ def test_init_is_controller_start():
 
 
 def test_log_header_columns_decimals_and_string_lengths():
-    for path in sorted(DEFAULT_OUT.glob("*.mod")):
+    for path in sorted(RAPID_OUT.glob("*.mod")):
         text = path.read_text()
         for s in strings_of(text):
             assert len(s) <= 80, (path.name, s)
         assert '"# hash=' in text and '"# v_mm_s=' in text and '"# spindle_rpm=' in text
-    fig7 = (DEFAULT_OUT / "fig7_constant.mod").read_text()
+    fig7 = (RAPID_OUT / "fig7_constant.mod").read_text()
     assert f'Write log_io, "{",".join(LOG_COLUMNS)}";' in fig7
     assert LOG_COLUMNS == ("k", "t_s", "F_raw_kN", "F_hat_kN", "r_kN", "e1_kN", "e_kN", "u", "d_cmd_mm", "limited",
                            "fault", "overruns")
@@ -172,7 +172,7 @@ def test_log_header_columns_decimals_and_string_lengths():
                       ("e", "6"), ("u", "4"), ("d", "6"), ("limited", "0"), ("fault", "0"), ("overruns", "0")]
     # three Write pieces per sample line (each within 80 characters), in the TRAP and in FaultStop
     assert fig7.count("\\NoNewLine;") == 4
-    st = (DEFAULT_OUT / "steptest_run1.mod").read_text()
+    st = (RAPID_OUT / "steptest_run1.mod").read_text()
     assert 'Write log_io, "k,t_s,F_raw_kN,d_cmd_mm";' in st
     assert re.findall(r"NumToStr\(([^,]+), (\d)\)", st.split("  TRAP TrSample")[1]) == [
         ("k", "0"), ("k * T_S", "2"), ("y", "6"), ("d", "6")]
@@ -355,9 +355,9 @@ def test_cli_generate_check_and_atomicity(tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["generate", "--out", str(out)]) == 0
     names = sorted(p.name for p in out.glob("*.mod"))
-    assert names == sorted(p.name for p in DEFAULT_OUT.glob("*.mod"))
+    assert names == sorted(p.name for p in RAPID_OUT.glob("*.mod"))
     for n in names:
-        assert (out / n).read_bytes() == (DEFAULT_OUT / n).read_bytes()
+        assert (out / n).read_bytes() == (RAPID_OUT / n).read_bytes()
     assert main(["generate", "--check", "--out", str(out)]) == 0
     # a stale module: exit 1 and a unified diff naming the changed line
     mod = out / "fig8_steps.mod"

@@ -9,8 +9,8 @@ import sys
 
 import pytest
 
+from checkout import RAPID_OUT
 from fswgen.files import write_atomic
-from fswgen.generate import DEFAULT_OUT
 from fswgen.job import load_job, shipped_jobs
 from fswgen.render import render
 
@@ -27,7 +27,7 @@ def test_shipped_jobs_are_the_three_welds_their_robust_counterparts_and_ten_step
 @pytest.mark.parametrize("path", JOBS, ids=[p.stem for p in JOBS])
 def test_golden_module(path, request):
     text = render(load_job(path))
-    golden = DEFAULT_OUT / f"{path.stem}.mod"
+    golden = RAPID_OUT / f"{path.stem}.mod"
     if request.config.getoption("--update-golden"):
         write_atomic(golden, text)
         return
@@ -39,7 +39,7 @@ def test_golden_module(path, request):
 
 
 def test_no_orphan_modules():
-    assert sorted(p.name for p in DEFAULT_OUT.glob("*.mod")) == sorted(f"{p.stem}.mod" for p in JOBS)
+    assert sorted(p.name for p in RAPID_OUT.glob("*.mod")) == sorted(f"{p.stem}.mod" for p in JOBS)
 
 
 def _rapidchecker(paths, cwd):
@@ -48,7 +48,7 @@ def _rapidchecker(paths, cwd):
 
 
 def test_rapidchecker_accepts_every_module(tmp_path):
-    mods = sorted(DEFAULT_OUT.glob("*.mod"))
+    mods = sorted(RAPID_OUT.glob("*.mod"))
     assert len(mods) == 16  # 3 paper welds, their 3 robust counterparts, 10 step tests
     r = _rapidchecker(mods, tmp_path)  # cwd without a rapidchecker.toml: its default configuration
     assert r.returncode == 0, r.stdout + r.stderr
@@ -61,7 +61,7 @@ def test_rapidchecker_accepts_every_module(tmp_path):
     ("    k := k + 1;", "    k := k + 1; "),  # trailing space
 ])
 def test_rapidchecker_gate_can_fail(tmp_path, old, new):
-    text = (DEFAULT_OUT / "fig7_constant.mod").read_text()
+    text = (RAPID_OUT / "fig7_constant.mod").read_text()
     assert old in text
     bad = tmp_path / "bad.mod"
     bad.write_text(text.replace(old, new, 1))

@@ -42,7 +42,8 @@ from jobtoml import toml_dumps
 import fswgen.verify as V
 from fswgen import config
 from fswgen.job import load_job
-from fswgen.render import REPO_ROOT, render
+from checkout import REPO_ROOT
+from fswgen.render import render
 from fswgen.verify import VerifyInputError, verify_module
 from fswgen.reference.cell import RecordedForce, run_cell
 from fswgen.reference.rapid import RapidError, RapidRuntimeError, load_program

@@ -20,13 +20,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fswgen.render import REPO_ROOT
-from fswgen.verify import default_modules, verify_module
+from checkout import RAPID_OUT, REPO_ROOT
+from fswgen.verify import verify_module
 from fswgen.reference.controller import LOG_COLUMNS
 
 FIG7_MOD = REPO_ROOT / "rapid_out" / "fig7_constant.mod"
 FIG7_JOB = REPO_ROOT / "generator" / "jobs" / "fig7_constant.toml"
-MODULES = default_modules()
+MODULES = sorted(RAPID_OUT.glob("*.mod"))
 WELDS = ("fig7_constant", "fig8_steps", "fig9_sine", "fig7_robust", "fig8_robust", "fig9_robust")
 
 # Samples of each weld: floor(path length / v / T) for the 200 mm path, T = 0.1 s:

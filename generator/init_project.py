@@ -1,0 +1,111 @@
+"""``fswgen init [DIR]``: a new fswgen project in DIR (default: the working directory).
+
+It writes fswgen.toml (the project's jobs and output folders, fswgen.project), one weld job
+(jobs/weld.toml, the shipped fig7_robust job as a starting point), an empty rapid_out/ and a
+.pre-commit-config.yaml running ``fswgen generate --check`` and ``fswgen verify``. An existing
+file is never replaced: init refuses before writing anything.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from fswgen.files import OutputPathError, check_output_dir, check_output_file, write_atomic
+from fswgen.project import CONFIG_FILE, DEFAULTS, shown
+
+CONFIG_TEXT = f"""\
+# An fswgen project: `fswgen generate` renders every job in the jobs folder into the output folder,
+# `fswgen verify` checks the modules there. Paths are relative to this file and stay inside the project.
+jobs = "{DEFAULTS['jobs']}"
+out = "{DEFAULTS['out']}"
+"""
+
+# The shipped fig7_robust job (generator/jobs/fig7_robust.toml) under the project's own names.
+JOB_TEXT = """\
+# A weld job: the constant 3.7 kN reference of Oakes & Landers (ACC 2009) Fig. 7, robust design.
+# Start from here for a new weld: set the process, the plant model ([model], [static], or
+# [model] file = "..." from `fswgen identify --out`), the limits and the robot; `fswgen design --robust`
+# shows the loop on the robust plant set. The keys and their ranges: the README's job-file reference.
+[job]
+name = "weld"
+module = "FswWeld"
+description = "Constant 3.7 kN reference, v 2.18 mm/s, 1810 rpm; robust design"
+
+[process]
+v_mm_s = 2.18
+spindle_rpm = 1810
+initial_depth_mm = 4.5
+
+[filter]
+R_kN2 = 0.0152
+
+[design]
+method = "robust"
+
+[reference]
+kind = "constant"
+level_kN = 3.7
+
+[plant]
+hypothesis = "filtered"
+seconds = 15.0
+seed = 7
+noise_std_kN = 0.12
+ripple_amplitude_kN = 0.04
+offset_kN = 0.6
+"""
+
+PRE_COMMIT_TEXT = """\
+# Before every commit: the modules in rapid_out/ are what the jobs generate, and every one verifies.
+# Runs the fswgen installed where git runs (pip install fswgen); see fswgen's .pre-commit-hooks.yaml
+# for the same hooks from fswgen's repository.
+repos:
+  - repo: local
+    hooks:
+      - id: fswgen-generate-check
+        name: fswgen generate --check
+        entry: fswgen generate --check
+        language: system
+        pass_filenames: false
+        files: \\.(toml|mod)$
+      - id: fswgen-verify
+        name: fswgen verify
+        entry: fswgen verify
+        language: system
+        pass_filenames: false
+        files: \\.(toml|mod)$
+"""
+
+FILES = {
+    CONFIG_FILE: CONFIG_TEXT,
+    f"{DEFAULTS['jobs']}/weld.toml": JOB_TEXT,
+    ".pre-commit-config.yaml": PRE_COMMIT_TEXT,
+}
+
+
+def register(sub) -> None:
+    i = sub.add_parser("init", help="create an fswgen project: fswgen.toml, jobs/weld.toml, rapid_out/,"
+                       " .pre-commit-config.yaml")
+    i.add_argument("dir", nargs="?", default=".", metavar="DIR", help="the project folder (default: the working"
+                   " directory; made when missing)")
+    i.set_defaults(func=cmd_init)
+
+
+def cmd_init(args) -> int:
+    root = Path(args.dir)
+    check_output_dir(root)
+    for name in FILES:
+        path = root / name
+        check_output_file(path)
+        if path.exists():
+            raise OutputPathError(path, "exists already (init replaces nothing)")
+    out_dir = root / DEFAULTS["out"]
+    check_output_dir(out_dir)
+    for name, text in FILES.items():
+        write_atomic(root / name, text)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    where = shown(root)
+    print(f"fswgen project in {where}: {', '.join(FILES)}, {DEFAULTS['out']}/")
+    cd = "" if where == "." else f"cd {where} && "
+    print(f"next: {cd}fswgen generate && fswgen verify")
+    return 0
