@@ -20,17 +20,19 @@ import tomllib
 from pathlib import Path
 
 import pytest
+from checkout import REPO_ROOT
 from jobtoml import toml_dumps
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from fswgen import config
 from fswgen.job import load_job
-from checkout import REPO_ROOT
 from fswgen.render import render
 from fswgen.verify import verify_module
 from fswgen.reference.controller import LOG_COLUMNS
 from fswgen.reference.simulate import closed_loop
+
+pytestmark = pytest.mark.slow  # property tests: minutes; python -m pytest -m "not slow" leaves them out
 
 BASE = tomllib.loads((REPO_ROOT / "generator" / "jobs" / "fig7_constant.toml").read_text(encoding="utf-8"))
 T_S = 0.1

@@ -13,13 +13,13 @@ from types import SimpleNamespace
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
+from checkout import REPO_ROOT
 from jobtoml import toml_dumps
 
 import fswgen.verify as V
 from fswgen import config
 from fswgen.job import load_job
 from fswgen.logs import parse_log
-from checkout import REPO_ROOT
 from fswgen.render import render
 from fswgen.verify import verify_module
 from fswgen.reference.cell import cell_program, run_cell

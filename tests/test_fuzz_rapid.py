@@ -25,7 +25,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from fswgen.reference.rapid import (Hooks, RapidRuntimeError, RapidSemanticError, RapidSyntaxError, UnsupportedConstruct,
-                             VirtualController, load_program)
+                                    VirtualController, load_program)
+
+pytestmark = pytest.mark.slow  # fuzz tests: minutes; python -m pytest -m "not slow" leaves them out
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -37,16 +37,18 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+from checkout import REPO_ROOT
 from jobtoml import toml_dumps
 
 import fswgen.verify as V
 from fswgen import config
 from fswgen.job import load_job
-from checkout import REPO_ROOT
 from fswgen.render import render
 from fswgen.verify import VerifyInputError, verify_module
 from fswgen.reference.cell import RecordedForce, run_cell
 from fswgen.reference.rapid import RapidError, RapidRuntimeError, load_program
+
+pytestmark = pytest.mark.slow  # mutation tests: minutes; python -m pytest -m "not slow" leaves them out
 
 FIG7_JOB = REPO_ROOT / "generator" / "jobs" / "fig7_constant.toml"
 

@@ -4,7 +4,7 @@ from pathlib import Path
 import pytest
 
 from fswgen.reference.rapid import (RapidError, RapidSemanticError, RapidSyntaxError,
-                             UnsupportedConstruct, load_program, parse_module, run_file)
+                                    UnsupportedConstruct, load_program, parse_module, run_file)
 from fswgen.reference.rapid import ast as A
 
 PROGRAMS = Path(__file__).parent / "programs"
