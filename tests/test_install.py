@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
 import subprocess
 import sys
 import venv
@@ -136,8 +137,15 @@ def test_pre_commit_hooks_run_real_commands():
 @pytest.mark.slow
 def test_wheel_holds_only_fswgen_and_runs_from_a_fresh_venv(tmp_path):
     """pip wheel . (isolated build), then the wheel in a venv that sees this interpreter's packages."""
-    dist = tmp_path / "dist"
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(dist), str(REPO_ROOT)],
+    # built from a copy of the sources: an in-tree build/ of an earlier run could add files since deleted
+    src, dist = tmp_path / "src", tmp_path / "dist"
+    src.mkdir()
+    for name in ("pyproject.toml", "README.md", "generator", "reference", "templates"):
+        if (REPO_ROOT / name).is_dir():
+            shutil.copytree(REPO_ROOT / name, src / name, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy2(REPO_ROOT / name, src / name)
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(dist), str(src)],
                    check=True, capture_output=True, timeout=600)
     (wheel,) = dist.glob("fswgen-*.whl")
     names = zipfile.ZipFile(wheel).namelist()
