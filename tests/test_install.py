@@ -33,13 +33,31 @@ def tree(root: Path) -> dict[str, bytes]:
     return {p.relative_to(root).as_posix(): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()}
 
 
+def readme_transcript() -> list[tuple[list[str], str]]:
+    """The README's `fswgen init demo` transcript: [(command, its output)]."""
+    text = (REPO_ROOT / "README.md").read_text()
+    block = text.split("```\n$ fswgen init demo\n", 1)[1].split("```", 1)[0]
+    steps = []
+    for chunk in ("$ fswgen init demo\n" + block).split("$ ")[1:]:
+        command, _, output = chunk.partition("\n")
+        steps.append((command.split(), output))
+    return steps
+
+
 def test_init_generate_verify_check_from_root_and_subfolder(tmp_path, monkeypatch, capsys):
     (tmp_path / "keep.txt").write_text("not the project's\n")
-    assert run(monkeypatch, tmp_path, "init", "demo") == 0
+    cwd = tmp_path
+    steps = readme_transcript()
+    assert [c[:2] for c, _ in steps] == [["fswgen", "init"], ["cd", "demo"], ["fswgen", "generate"],
+                                         ["fswgen", "verify"], ["fswgen", "generate"]]
+    for command, output in steps:  # the README's transcript is this run's output
+        if command[0] == "cd":
+            cwd = cwd / command[1]
+            continue
+        assert run(monkeypatch, cwd, *command[1:]) == 0
+        assert capsys.readouterr().out == output
     demo = tmp_path / "demo"
-    assert sorted(tree(demo)) == [".pre-commit-config.yaml", "fswgen.toml", "jobs/weld.toml"]
-    assert (demo / "rapid_out").is_dir()
-    assert run(monkeypatch, demo, "generate") == 0
+    assert sorted(tree(demo)) == [".pre-commit-config.yaml", "fswgen.toml", "jobs/weld.toml", "rapid_out/weld.mod"]
     module = demo / "rapid_out" / "weld.mod"
     from_root = module.read_bytes()
     # the header names the job relative to the project root, the way it is found again
@@ -47,9 +65,6 @@ def test_init_generate_verify_check_from_root_and_subfolder(tmp_path, monkeypatc
     module.unlink()
     assert run(monkeypatch, demo / "jobs", "generate") == 0
     assert module.read_bytes() == from_root
-    capsys.readouterr()
-    assert run(monkeypatch, demo, "verify") == 0
-    assert capsys.readouterr().out.startswith("ok   rapid_out/weld.mod: ")
     assert run(monkeypatch, demo / "jobs", "generate", "--check") == 0
     # verify MODULE from outside the project finds the job through the module's project
     assert run(monkeypatch, tmp_path, "verify", "demo/rapid_out/weld.mod") == 0
