@@ -188,3 +188,18 @@ def test_wheel_holds_only_fswgen_and_runs_from_a_fresh_venv(tmp_path):
                        env=env, timeout=600)
     assert r.returncode == 0, r.stderr
     assert (work / "out" / "fig7_robust.mod").read_bytes() == (RAPID_OUT / "fig7_robust.mod").read_bytes()
+
+
+def test_every_package_folder_is_in_the_distribution():
+    """pyproject.toml lists the packages by hand (package-dir mapping): a new subpackage must be added there."""
+    import tomllib
+
+    setup = tomllib.loads((REPO_ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+    listed = set(setup["packages"])
+    on_disk = set()
+    for name, folder in setup["package-dir"].items():
+        for init in (REPO_ROOT / folder).rglob("__init__.py"):
+            rel = init.parent.relative_to(REPO_ROOT / folder).parts
+            on_disk.add(".".join((name, *rel)))
+    assert on_disk <= listed, sorted(on_disk - listed)
+    assert "fswgen.templates" in listed
