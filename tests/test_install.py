@@ -203,3 +203,19 @@ def test_every_package_folder_is_in_the_distribution():
             on_disk.add(".".join((name, *rel)))
     assert on_disk <= listed, sorted(on_disk - listed)
     assert "fswgen.templates" in listed
+
+
+def test_missing_data_files_are_named_as_unreadable(tmp_path, monkeypatch, capsys):
+    """An installation without its data (the finding: 'None: cannot write: weld.mod.j2 not found')."""
+    import fswgen.project
+    import fswgen.render
+
+    monkeypatch.setattr(fswgen.project, "PACKAGE_DIR", tmp_path / "site-packages" / "fswgen")
+    monkeypatch.setattr(fswgen.render, "_ENV", None)
+    assert run(monkeypatch, tmp_path, "generate", "fig7_constant", "--out", "out") == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "weld.mod.j2: cannot read: no such template" in err, err
+    assert "cannot write" not in err and not (tmp_path / "out").exists()
+    assert run(monkeypatch, tmp_path, "verify", str(RAPID_OUT / "fig7_constant.mod")) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "verify_tolerances.toml: cannot read: no such file" in err, err
