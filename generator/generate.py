@@ -140,7 +140,6 @@ def _check_origin(path: Path, job: Job) -> None:
                        " --force replaces it")
 
 
-
 def cmd_generate(args) -> int:
     project = find_project()
     paths = args.jobs or (project.jobs() if project is not None else shipped_jobs())
