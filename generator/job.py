@@ -18,7 +18,7 @@ from typing import Any
 from fswgen import envelope as env
 from fswgen.envelope import EnvelopeError
 from fswgen.files import InputFileError, read_input_text
-from fswgen.project import JOBS_DIR, shown
+from fswgen.project import JOBS_DIR, find_project, shown
 from fswgen.reference import paper
 from fswgen.reference.design import Design, DesignError, PoleSpec, design
 from fswgen.reference.model import DynamicModel, StaticModel
@@ -342,13 +342,16 @@ class Job:
 
 
 def find_job(name_or_path: str | Path) -> Path:
-    """A path as given, or a shipped job by stem (``fig7_constant``)."""
+    """A path as given, or by stem (``weld``) a job of the working directory's project, else a shipped job
+    (``fig7_constant``)."""
     p = Path(name_or_path)
     if p.exists():
         return p
-    cand = JOBS_DIR / (p.name if p.suffix == ".toml" else p.name + ".toml")
-    if cand.exists():
-        return cand
+    name = p.name if p.suffix == ".toml" else p.name + ".toml"
+    project = find_project() if len(p.parts) == 1 else None
+    for folder in ([project.jobs_dir] if project is not None else []) + [JOBS_DIR]:
+        if (folder / name).exists():
+            return folder / name
     raise JobError(p, "", "no such job file")
 
 

@@ -6,6 +6,7 @@ builds the distribution, lists its files and runs the installed console script i
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import shutil
@@ -66,6 +67,10 @@ def test_init_generate_verify_check_from_root_and_subfolder(tmp_path, monkeypatc
     assert run(monkeypatch, demo / "jobs", "generate") == 0
     assert module.read_bytes() == from_root
     assert run(monkeypatch, demo / "jobs", "generate", "--check") == 0
+    # inside the project a job is named by its stem, like a shipped one
+    capsys.readouterr()
+    assert run(monkeypatch, demo / "rapid_out", "design", "weld", "--json") == 0
+    assert Path(json.loads(capsys.readouterr().out)["job"]).resolve() == (demo / "jobs" / "weld.toml").resolve()
     # verify MODULE from outside the project finds the job through the module's project
     assert run(monkeypatch, tmp_path, "verify", "demo/rapid_out/weld.mod") == 0
     # nothing outside the project was written
