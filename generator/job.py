@@ -15,14 +15,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from generator import envelope as env
-from generator.envelope import EnvelopeError
-from generator.files import InputFileError, read_input_text
-from reference import paper
-from reference.design import Design, DesignError, PoleSpec, design
-from reference.model import DynamicModel, StaticModel
+from fswgen import envelope as env
+from fswgen.envelope import EnvelopeError
+from fswgen.files import InputFileError, read_input_text
+from fswgen.project import JOBS_DIR, find_project, shown
+from fswgen.reference import paper
+from fswgen.reference.design import Design, DesignError, PoleSpec, design
+from fswgen.reference.model import DynamicModel, StaticModel
 
-JOBS_DIR = Path(__file__).resolve().parent / "jobs"
 
 REQUIRED = object()
 FLT32_MAX = 3.4028234663852886e38
@@ -265,10 +265,7 @@ class Job:
     @property
     def display_path(self) -> str:
         """The path relative to the working directory when inside it (stable output)."""
-        try:
-            return self.path.resolve().relative_to(Path.cwd().resolve()).as_posix()
-        except ValueError:
-            return self.path.as_posix()
+        return shown(self.path)
 
     @property
     def stem(self) -> str:
@@ -307,14 +304,14 @@ class Job:
 
     @property
     def rho_max(self) -> float:
-        from reference.loop_analysis import DEFAULT_RHO_MAX
+        from fswgen.reference.loop_analysis import DEFAULT_RHO_MAX
 
         r = self["design"]["rho_max"]
         return DEFAULT_RHO_MAX if r is None else r
 
     def filter_constants(self) -> tuple[float, float, float]:
         """(K, phi, Kf): steady-state Kalman gain, exp(-lambda T), the plant's inverse-filter gain."""
-        from reference.loop_analysis import filter_constants
+        from fswgen.reference.loop_analysis import filter_constants
 
         f = self["filter"]
         return filter_constants(f["R_kN2"], f["q_ratio"], f["lambda_per_s"], self["model"]["T_s"])
@@ -325,7 +322,7 @@ class Job:
         if d["poles"] is not None:
             return None
         if d["method"] == "robust":
-            from reference.loop_analysis import robust_search
+            from fswgen.reference.loop_analysis import robust_search
 
             K, phi, kf = self.filter_constants()
             found = robust_search(self.dynamic_model(), K, phi, kf, self.rho_max)
@@ -358,13 +355,16 @@ class Job:
 
 
 def find_job(name_or_path: str | Path) -> Path:
-    """A path as given, or a shipped job by stem (``fig7_constant``)."""
+    """A path as given, or by stem (``weld``) a job of the working directory's project, else a shipped job
+    (``fig7_constant``)."""
     p = Path(name_or_path)
     if p.exists():
         return p
-    cand = JOBS_DIR / (p.name if p.suffix == ".toml" else p.name + ".toml")
-    if cand.exists():
-        return cand
+    name = p.name if p.suffix == ".toml" else p.name + ".toml"
+    project = find_project() if len(p.parts) == 1 else None
+    for folder in ([project.jobs_dir] if project is not None else []) + [JOBS_DIR]:
+        if (folder / name).exists():
+            return folder / name
     raise JobError(p, "", "no such job file")
 
 

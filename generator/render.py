@@ -16,16 +16,15 @@ Contract with reference/controller.py: the weld module's constants are
 from __future__ import annotations
 
 import textwrap
-from pathlib import Path
-
 import jinja2
 
-from reference.controller import FAULT_MESSAGES, GUARD_STOPPED_MESSAGE, Y_LOGGABLE_KN, Y_UNREADABLE_KN
-from reference.steptest import StepSchedule
+from fswgen.reference.controller import FAULT_MESSAGES, GUARD_STOPPED_MESSAGE, Y_LOGGABLE_KN, Y_UNREADABLE_KN
+from fswgen.reference.steptest import StepSchedule
 
-from generator import __version__, config
-from generator.job import Job, JobError, steptest_initial_depth_mm
-from generator.rapid_format import (
+from fswgen import __version__, config, project
+from fswgen.job import Job, JobError, steptest_initial_depth_mm
+from fswgen.project import templates_dir
+from fswgen.rapid_format import (
     MAX_STRING,
     TARGETS,
     DuplicateNameError,
@@ -35,11 +34,9 @@ from generator.rapid_format import (
     rapid_string,
     scan_identifiers,
 )
-from reference import references as refs
-from reference.controller import LOG_COLUMNS, rate_limit_per_sample_mm
+from fswgen.reference import references as refs
+from fswgen.reference.controller import LOG_COLUMNS, rate_limit_per_sample_mm
 
-REPO_ROOT = Path(__file__).resolve().parent.parent
-TEMPLATES_DIR = REPO_ROOT / "templates"
 
 #: decimals of NumToStr per logged column (weld and step-test modules)
 LOG_DECIMALS = {
@@ -89,7 +86,7 @@ def environment() -> jinja2.Environment:
     global _ENV
     if _ENV is None:
         env = jinja2.Environment(
-            loader=jinja2.FileSystemLoader(str(TEMPLATES_DIR)),
+            loader=jinja2.FileSystemLoader(str(templates_dir())),
             undefined=jinja2.StrictUndefined,
             trim_blocks=True,
             lstrip_blocks=True,
@@ -109,11 +106,8 @@ class RenderError(RuntimeError):
 
 # --------------------------------------------------------------------------- helpers
 def job_label(job: Job) -> str:
-    """The job file as written in the header: relative to the repository when inside it."""
-    try:
-        return job.path.resolve().relative_to(REPO_ROOT).as_posix()
-    except ValueError:
-        return job.display_path
+    """The job file as written in the header: relative to its project (fswgen.project.job_label)."""
+    return project.job_label(job.path)
 
 
 def _err(job: Job, key: str, exc: Exception) -> JobError:
@@ -359,7 +353,7 @@ def weld_context(job: Job) -> dict:
     if d["method"] == "robust":  # the header states the searched specification
         spec = job.pole_spec()
         d = dict(d, tau_s=spec.tau_s, wn_rad_s=spec.wn_rad_s, zeta=spec.zeta)
-    from generator.robustness import header_lines
+    from fswgen.robustness import header_lines
 
     ctx["robust_lines"] = [_text(job, "design", line) for line in header_lines(job)]
     ctx.update(
@@ -450,7 +444,7 @@ def steptest_boundaries(job: Job) -> list[int]:
 
 
 def steptest_depths_f32(job: Job, n: int) -> list[float]:
-    """The depth the step-test TRAP commands at samples 0..n-1 (reference.steptest)."""
+    """The depth the step-test TRAP commands at samples 0..n-1 (fswgen.reference.steptest)."""
     return steptest_schedule(job).depths_f32(n)
 
 
@@ -462,7 +456,10 @@ def render(job: Job) -> str:
     """The module text of a job. JobError for a job the target cannot express."""
     kind = job.kind
     ctx = weld_context(job) if kind == "weld" else steptest_context(job)
-    text = environment().get_template(TEMPLATE_OF_KIND[kind]).render(**ctx)
+    try:
+        text = environment().get_template(TEMPLATE_OF_KIND[kind]).render(**ctx)
+    except jinja2.TemplateNotFound as exc:  # an installation without its data files
+        raise RenderError(f"{templates_dir() / exc.name}: cannot read: no such template") from None
     target = ctx["target"]
     try:
         declared = scan_identifiers(text, target)

@@ -27,8 +27,8 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from generator.files import InputFileError, read_input_bytes
-from generator.job import JobError, load_job
+from fswgen.files import InputFileError, read_input_bytes
+from fswgen.job import JobError, load_job
 
 WORKTREE = None  # --head default: the working tree
 GIT_TIMEOUT_S = 60
@@ -231,9 +231,9 @@ def _flat(job) -> dict[str, object]:
 
 def design_summary(job) -> dict:
     """Gains, closed-loop poles and the robust check (generator/robustness.py) of a weld job."""
-    from generator.cli import _design_report
-    from generator.robustness import _nominal_plant, loop_of, robust_verdict
-    from reference.loop_analysis import margins
+    from fswgen.cli import _design_report
+    from fswgen.robustness import _nominal_plant, loop_of, robust_verdict
+    from fswgen.reference.loop_analysis import margins
 
     rep = _design_report(job)
     v = robust_verdict(job)
@@ -250,7 +250,7 @@ def design_summary(job) -> dict:
 
 def behaviour(job) -> tuple[dict, object]:
     """fswgen simulate's metrics (same function, the job's seed) flattened, and the trace."""
-    from generator.cli import simulate_run
+    from fswgen.cli import simulate_run
 
     sim, trace = simulate_run(job)
     out = {k: sim[k] for k in ("std_N", "std_pct", "mae_kN", "max_abs_err_kN", "samples", "at_limit_fraction")}
@@ -285,7 +285,7 @@ class Side:
 
 def evaluate(root: Path, path: str, where: str, committed: str | None, full: bool = True) -> Side:
     """Load, render, design and simulate a job inside `root` (its revision's files); only load unless full."""
-    from generator.render import render
+    from fswgen.render import render
 
     side = Side(path, committed=committed)
     with _cwd(root):
@@ -313,7 +313,7 @@ def _raw_keys(path: Path) -> dict:
 
 def _verify(root: Path, side: Side, scratch: Path) -> dict:
     """fswgen verify on the module generated from the new job."""
-    from generator.verify import VerifyInputError, verify_module
+    from fswgen.verify import VerifyInputError, verify_module
 
     mod = scratch / f"{Path(side.path).stem}.mod"
     mod.write_text(side.module, encoding="utf-8")
@@ -560,7 +560,7 @@ def _module_side(path: Path) -> Side:
 
 
 def _verify_file(path: Path, side: Side) -> dict:
-    from generator.verify import VerifyInputError, verify_module
+    from fswgen.verify import VerifyInputError, verify_module
 
     try:
         rep = verify_module(path, Path(side.path))
@@ -720,7 +720,7 @@ def print_text(rep: dict) -> None:
 
 def plot_review(rep: dict, folder: Path) -> list[Path]:
     """One PNG per job: filtered force and reference (top), commanded depth (bottom), before and after."""
-    from generator.plots import _save, plt
+    from fswgen.plots import _save, plt
 
     written = []
     for e in rep["jobs"]:
@@ -765,7 +765,7 @@ def register(sub) -> None:
 
 
 def cmd_review(args) -> int:
-    from generator.cli import UsageError
+    from fswgen.cli import UsageError
 
     try:
         rep = _run(args)

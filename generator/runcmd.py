@@ -6,10 +6,11 @@ import json
 import sys
 from pathlib import Path
 
-from generator import config
-from generator.job import load_job
-from reference.cell import run_cell
-from reference.rapid import RapidRuntimeError, RapidSyntaxError, VirtualController, load_program
+from fswgen import config
+from fswgen.job import load_job
+from fswgen.project import shown
+from fswgen.reference.cell import run_cell
+from fswgen.reference.rapid import RapidRuntimeError, RapidSyntaxError, VirtualController, load_program
 
 
 class RunInputError(ValueError):
@@ -27,7 +28,7 @@ def register(sub) -> None:
     r.set_defaults(func=cmd_run)
 
     v = sub.add_parser("verify", help="run modules in the interpreter and compare with the reference model")
-    v.add_argument("modules", nargs="*", help="default: every module in rapid_out/")
+    v.add_argument("modules", nargs="*", help="default: every module in the project's output folder (rapid_out/)")
     v.add_argument("--job", help="compare against this job instead of the one in the module header")
     v.add_argument("--seed", type=int, help="plant noise seed (default: the job's)")
     v.add_argument("--json", action="store_true")
@@ -35,7 +36,7 @@ def register(sub) -> None:
 
 
 def _load(path: Path, target: str):
-    from generator.files import InputFileError, read_input_text
+    from fswgen.files import InputFileError, read_input_text
 
     try:  # a regular file of bounded size: a FIFO or /dev/zero is refused at once
         text = read_input_text(path, encoding="latin-1")
@@ -62,7 +63,7 @@ def cmd_run(args) -> int:
     tp = lambda line: print(line, flush=True)  # noqa: E731
     try:
         if job is None:
-            from reference.rapid import Hooks
+            from fswgen.reference.rapid import Hooks
 
             vc = VirtualController(program, files_dir=files_dir, hooks=Hooks(tpwrite=tp))
             result = vc.run()
@@ -106,7 +107,7 @@ def cmd_run(args) -> int:
 
 
 def _write_run_trace(path: Path, run) -> None:
-    from generator.files import write_atomic
+    from fswgen.files import write_atomic
 
     lines = ["k,t_s,F_sensor_kN,d_cmd_mm,x_mm,y_mm,z_mm"]
     for k, t in enumerate(run.trap_start_s):
@@ -118,7 +119,7 @@ def _write_run_trace(path: Path, run) -> None:
 
 
 def _log_name(job) -> str:
-    from generator.verify import _log_file
+    from fswgen.verify import _log_file
 
     return _log_file(job)
 
@@ -126,10 +127,10 @@ def _log_name(job) -> str:
 def _plot_log(result, job, out: Path, module: Path) -> None:
     import numpy as np
 
-    from generator.logs import parse_log
-    from generator.plots import plot_run
-    from generator.verify import _log_file
-    from reference.simulate import Trace
+    from fswgen.logs import parse_log
+    from fswgen.plots import plot_run
+    from fswgen.verify import _log_file
+    from fswgen.reference.simulate import Trace
 
     name = _log_file(job)
     log = parse_log(result.files[name], name)
@@ -138,11 +139,11 @@ def _plot_log(result, job, out: Path, module: Path) -> None:
 
 
 def cmd_verify(args) -> int:
-    from generator.verify import VerifyInputError, default_modules, verify_module
+    from fswgen.verify import VerifyInputError, default_modules, default_out_dir, verify_module
 
     modules = [Path(m) for m in args.modules] or default_modules()
     if not modules:
-        raise RunInputError("no modules to verify (rapid_out/ is empty)")
+        raise RunInputError(f"no modules to verify ({shown(default_out_dir())}/ is empty)")
     reports, stopped = [], []
     for m in modules:
         try:

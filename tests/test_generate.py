@@ -10,13 +10,13 @@ import tomllib
 import numpy as np
 import pytest
 
-from generator import __version__, config
-from generator.cli import main
-from generator.generate import DEFAULT_OUT
-from generator.job import JOBS_DIR, JobError, load_job, validate
-from generator.render import LOG_DECIMALS, REPO_ROOT, log_pieces, render, steptest_depths_f32
-from reference.controller import LOG_COLUMNS
-from reference.paper import TABLE1
+from checkout import RAPID_OUT, REPO_ROOT
+from fswgen import __version__, config
+from fswgen.cli import main
+from fswgen.job import JOBS_DIR, JobError, load_job, validate
+from fswgen.render import LOG_DECIMALS, log_pieces, render, steptest_depths_f32
+from fswgen.reference.controller import LOG_COLUMNS
+from fswgen.reference.paper import TABLE1
 
 RAW = {stem: tomllib.loads((JOBS_DIR / f"{stem}.toml").read_text())
        for stem in ("fig7_constant", "fig8_steps", "fig9_sine", "steptest_run1")}
@@ -158,12 +158,12 @@ def test_init_is_controller_start():
 
 
 def test_log_header_columns_decimals_and_string_lengths():
-    for path in sorted(DEFAULT_OUT.glob("*.mod")):
+    for path in sorted(RAPID_OUT.glob("*.mod")):
         text = path.read_text()
         for s in strings_of(text):
             assert len(s) <= 80, (path.name, s)
         assert '"# hash=' in text and '"# v_mm_s=' in text and '"# spindle_rpm=' in text
-    fig7 = (DEFAULT_OUT / "fig7_constant.mod").read_text()
+    fig7 = (RAPID_OUT / "fig7_constant.mod").read_text()
     assert f'Write log_io, "{",".join(LOG_COLUMNS)}";' in fig7
     assert LOG_COLUMNS == ("k", "t_s", "F_raw_kN", "F_hat_kN", "r_kN", "e1_kN", "e_kN", "u", "d_cmd_mm", "limited",
                            "fault", "overruns")
@@ -172,7 +172,7 @@ def test_log_header_columns_decimals_and_string_lengths():
                       ("e", "6"), ("u", "4"), ("d", "6"), ("limited", "0"), ("fault", "0"), ("overruns", "0")]
     # three Write pieces per sample line (each within 80 characters), in the TRAP and in FaultStop
     assert fig7.count("\\NoNewLine;") == 4
-    st = (DEFAULT_OUT / "steptest_run1.mod").read_text()
+    st = (RAPID_OUT / "steptest_run1.mod").read_text()
     assert 'Write log_io, "k,t_s,F_raw_kN,d_cmd_mm";' in st
     assert re.findall(r"NumToStr\(([^,]+), (\d)\)", st.split("  TRAP TrSample")[1]) == [
         ("k", "0"), ("k * T_S", "2"), ("y", "6"), ("d", "6")]
@@ -355,9 +355,9 @@ def test_cli_generate_check_and_atomicity(tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["generate", "--out", str(out)]) == 0
     names = sorted(p.name for p in out.glob("*.mod"))
-    assert names == sorted(p.name for p in DEFAULT_OUT.glob("*.mod"))
+    assert names == sorted(p.name for p in RAPID_OUT.glob("*.mod"))
     for n in names:
-        assert (out / n).read_bytes() == (DEFAULT_OUT / n).read_bytes()
+        assert (out / n).read_bytes() == (RAPID_OUT / n).read_bytes()
     assert main(["generate", "--check", "--out", str(out)]) == 0
     # a stale module: exit 1 and a unified diff naming the changed line
     mod = out / "fig8_steps.mod"
@@ -389,7 +389,7 @@ def test_cli_generate_check_and_atomicity(tmp_path, capsys):
 
 
 def test_cli_generate_check_passes_on_the_committed_modules():
-    r = subprocess.run([sys.executable, "-m", "generator.cli", "generate", "--check"], capture_output=True,
+    r = subprocess.run([sys.executable, "-m", "fswgen.cli", "generate", "--check"], capture_output=True,
                        text=True, cwd=REPO_ROOT)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "16 module(s)" in r.stdout
@@ -398,7 +398,7 @@ def test_cli_generate_check_passes_on_the_committed_modules():
 def test_cli_bad_job_exit_2_one_line(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text((JOBS_DIR / "steptest_run2.toml").read_text() + "\n[filter]\nR_kN2 = 0.01\n")
-    r = subprocess.run([sys.executable, "-m", "generator.cli", "generate", "--out", str(tmp_path), str(bad)],
+    r = subprocess.run([sys.executable, "-m", "fswgen.cli", "generate", "--out", str(tmp_path), str(bad)],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert r.stderr.strip().endswith("bad.toml: filter: not used by a job of kind 'steptest'")
@@ -409,7 +409,7 @@ def test_written_files_get_the_ordinary_mode(tmp_path):
     import os
     import stat
 
-    from generator.files import write_atomic
+    from fswgen.files import write_atomic
 
     umask = os.umask(0o022)
     try:

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from generator.cli import main
+from fswgen.cli import main
 from tests.jobtoml import toml_dumps
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -317,7 +317,7 @@ def test_unknown_revision_is_exit_2(project, capsys):
 def test_subprocess_plot(project, tmp_path):
     """One real process: exit code, JSON on stdout, a before/after plot per job."""
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    p = subprocess.run([sys.executable, "-m", "generator.cli", "review", "--base", "HEAD~1", "--head", "HEAD",
+    p = subprocess.run([sys.executable, "-m", "fswgen.cli", "review", "--base", "HEAD~1", "--head", "HEAD",
                         "jobs/gain.toml", "--json", "--plot", str(tmp_path / "plots")],
                        cwd=project, capture_output=True, text=True, env=env, timeout=300)
     assert p.returncode == 0, p.stderr
@@ -327,8 +327,8 @@ def test_subprocess_plot(project, tmp_path):
 
 def test_module_hash_leaves_out_the_simulated_process(tmp_path):
     """Issue 14 item 3: [plant] (a step test's [model], [static], [plant] too) changes no module, its own hash."""
-    from generator.job import load_job, validate
-    from generator.render import render
+    from fswgen.job import load_job, validate
+    from fswgen.render import render
 
     weld = load_job("fig7_constant")
     noisier = validate(dict(weld.resolved(), plant=dict(weld.resolved()["plant"], noise_std_kN=0.3, seed=8)),

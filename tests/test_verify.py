@@ -20,13 +20,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from generator.render import REPO_ROOT
-from generator.verify import default_modules, verify_module
-from reference.controller import LOG_COLUMNS
+from checkout import RAPID_OUT, REPO_ROOT
+from fswgen.verify import verify_module
+from fswgen.reference.controller import LOG_COLUMNS
 
 FIG7_MOD = REPO_ROOT / "rapid_out" / "fig7_constant.mod"
 FIG7_JOB = REPO_ROOT / "generator" / "jobs" / "fig7_constant.toml"
-MODULES = default_modules()
+MODULES = sorted(RAPID_OUT.glob("*.mod"))
 WELDS = ("fig7_constant", "fig8_steps", "fig9_sine", "fig7_robust", "fig8_robust", "fig9_robust")
 
 # Samples of each weld: floor(path length / v / T) for the 200 mm path, T = 0.1 s:
@@ -36,7 +36,7 @@ WELD_SAMPLES.update({"fig7_robust": 917, "fig8_robust": 769, "fig9_robust": 917}
 
 
 def fswgen(*args, cwd=REPO_ROOT):
-    return subprocess.run([sys.executable, "-m", "generator.cli", *map(str, args)],
+    return subprocess.run([sys.executable, "-m", "fswgen.cli", *map(str, args)],
                           capture_output=True, text=True, cwd=cwd)
 
 

@@ -12,10 +12,10 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from reference.rapid import (Hooks, RapidRuntimeError, RapidSyntaxError, VirtualController,
+from fswgen.reference.rapid import (Hooks, RapidRuntimeError, RapidSyntaxError, VirtualController,
                              load_program, run_file)
-from reference.rapid.compiler import MAX_LOCAL_VALUES, MAX_MODULE_VALUES
-from reference.rapid.parser import MAX_EXPRESSION_NESTING, MAX_STATEMENT_NESTING
+from fswgen.reference.rapid.compiler import MAX_LOCAL_VALUES, MAX_MODULE_VALUES
+from fswgen.reference.rapid.parser import MAX_EXPRESSION_NESTING, MAX_STATEMENT_NESTING
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -360,7 +360,7 @@ def test_fuzz_nesting_is_a_clean_run_or_a_rapid_error(opens, e, chain, chain_op,
 # ---------------------------------------------------------------- fswgen run and run_file
 def fswgen_run(*args, cwd: Path):
     env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
-    return subprocess.run([sys.executable, "-m", "generator.cli", "run", *map(str, args)], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "fswgen.cli", "run", *map(str, args)], capture_output=True,
                           text=True, cwd=cwd, env=env, timeout=120)
 
 
