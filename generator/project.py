@@ -24,6 +24,8 @@ from fswgen.files import InputFileError, read_input_text
 CONFIG_FILE = "fswgen.toml"
 PYPROJECT = "pyproject.toml"
 DEFAULTS = {"jobs": "jobs", "out": "rapid_out"}
+#: tables of the same configuration that belong to one command (fswgen review's gates, read by review.py)
+COMMAND_TABLES = ("review",)
 #: the installed package (generator/ of a checkout, site-packages/fswgen of a wheel)
 PACKAGE_DIR = Path(__file__).resolve().parent
 #: the shipped jobs, and how a module header names one whatever the install (its place in fswgen's source tree)
@@ -93,8 +95,11 @@ def _read_toml(path: Path) -> dict:
 
 def _project(root: Path, config: Path, table: dict, prefix: str = "") -> Project:
     for key in table:
-        if key not in DEFAULTS:
-            raise ProjectError(f"{config}: {prefix}{key}: unknown key (known: {', '.join(DEFAULTS)})")
+        if key in COMMAND_TABLES:
+            if not isinstance(table[key], dict):
+                raise ProjectError(f"{config}: {prefix}{key}: must be a table")
+        elif key not in DEFAULTS:
+            raise ProjectError(f"{config}: {prefix}{key}: unknown key (known: {', '.join((*DEFAULTS, *COMMAND_TABLES))})")
     folders = {}
     for key, default in DEFAULTS.items():
         value = table.get(key, default)

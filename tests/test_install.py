@@ -119,7 +119,7 @@ def test_a_pyproject_without_the_table_is_not_a_project(tmp_path):
     ('out = "../elsewhere"\n', "fswgen.toml: out: '../elsewhere' is outside the project"),
     ('out = "/tmp"\n', "fswgen.toml: out: '/tmp' is outside the project"),
     ('jobs = 3\n', "fswgen.toml: jobs: must be a folder name, got 3"),
-    ('output = "x"\n', "fswgen.toml: output: unknown key (known: jobs, out)"),
+    ('output = "x"\n', "fswgen.toml: output: unknown key (known: jobs, out, review)"),
     ('jobs = \n', "fswgen.toml: not valid TOML"),
 ])
 def test_bad_project_config_is_refused_in_one_line(tmp_path, monkeypatch, capsys, config, needle):
