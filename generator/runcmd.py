@@ -83,7 +83,8 @@ def cmd_run(args) -> int:
         print(f"fswgen: {exc}", file=sys.stderr)
         return 1
     traps = ", ".join(f"{n} {c}" for n, c in result.traps_run.items()) or "no traps"
-    ended = {"max_time": "stopped by the time limit", "stop": "stopped by Stop", "exit": "ended by EXIT"}
+    ended = {"max_time": "stopped by the time limit", "stop": "stopped by Stop", "exit": "ended by EXIT",
+             "outside": "stopped from outside (--stop-at), UNDO handlers run"}
     how = ended.get(result.stop_reason, "main returned")
     print(f"fswgen: {path}: {how} at t = {result.end_time_s:.3f} s ({result.stop_reason}); {traps};"
           f" {result.overruns} trap overrun(s)", file=sys.stderr)

@@ -206,6 +206,8 @@ class Routine(Node):
     error_line: int = 0
     scope: Optional[str] = None
     end_line: int = 0
+    undo_body: Optional[list] = None   # UNDO handler statements
+    undo_line: int = 0
 
 
 @dataclass

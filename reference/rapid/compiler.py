@@ -193,6 +193,7 @@ class _Ctx:
         self.globals_assigned: set = set()
         self.has_handler = bool(routine is not None and routine.error_body is not None)
         self.in_handler = False
+        self.in_undo = False              # compiling the UNDO handler (in_handler is set too)
         self.tmp = itertools.count()
         self.boxed: set = set()           # lower names of scalar locals/params to box
         self.modified: set = set()        # lower names of params assigned / passed by ref
@@ -455,7 +456,7 @@ class Compiler:
         for k in [k for k, v in scope.items() if v.kind == "pending"]:
             del scope[k]
         # pre-pass: which names are passed by reference / modified
-        self._prepass(ctx, r.body + (r.error_body or []))
+        self._prepass(ctx, r.body + (r.error_body or []) + (r.undo_body or []))
 
         body = Emitter()
         for d in r.decls:
@@ -487,9 +488,24 @@ class Compiler:
 
         if r.error_body is not None:
             self._compile_handler(ctx, r, body)
-        self.block(ctx, r.body, body, 1)
-        if r.kind == "FUNC":
-            body.emit(1, "_fncnoret()", r.end_line or r.line)
+        if r.undo_body is None:
+            self.block(ctx, r.body, body, 1)
+            if r.kind == "FUNC":
+                body.emit(1, "_fncnoret()", r.end_line or r.line)
+        else:
+            # The UNDO handler runs when the routine is aborted (a stop from outside, EXIT):
+            # the abort is a Python exception unwinding the call chain, so the handlers run
+            # innermost first, each with its routine's data still in scope.
+            self._compile_undo(ctx, r, body)
+            inner = Emitter()
+            self.block(ctx, r.body, inner, 1)
+            if r.kind == "FUNC":
+                inner.emit(1, "_fncnoret()", r.end_line or r.line)
+            body.emit(1, "try:", r.line)
+            body.extend(inner, 1)
+            body.emit(1, "except _ABORT as _s:", r.undo_line)
+            body.emit(2, "_b_undo(_undo, _s)", r.undo_line)
+            body.emit(2, "raise", r.undo_line)
 
         self.out.emit(0, f"def {sig.py}({', '.join(pyparams)}):", r.line)
         gl = sorted(ctx.globals_assigned | {"_nst"})
@@ -527,6 +543,25 @@ class Compiler:
         nl = sorted(ctx.handler_assigned)
         if nl:
             body.emit(2, "nonlocal " + ", ".join(nl), r.error_line)
+        body.extend(h)
+
+    def _compile_undo(self, ctx, r: A.Routine, body: Emitter):
+        """The UNDO handler as a nested function ``_undo`` (like the ERROR handler's ``_h``): its
+        statements are never wrapped for the ERROR handler, and RETURN ends the handler."""
+        h = Emitter()
+        ctx.in_handler = ctx.in_undo = True
+        saved = ctx.globals_assigned
+        ctx.globals_assigned = set()
+        ctx.handler_assigned = set()
+        self.block(ctx, r.undo_body, h, 2, line=r.undo_line)
+        ctx.in_handler = ctx.in_undo = False
+        hglobals = sorted(ctx.globals_assigned | {"_nst"})
+        ctx.globals_assigned = saved | ctx.globals_assigned
+        body.emit(1, "def _undo():", r.undo_line)
+        body.emit(2, "global " + ", ".join(hglobals), r.undo_line)
+        nl = sorted(ctx.handler_assigned)
+        if nl:
+            body.emit(2, "nonlocal " + ", ".join(nl), r.undo_line)
         body.extend(h)
 
     # ------------------------------------------------------------ pre-pass
@@ -671,18 +706,18 @@ class Compiler:
             self.return_stmt(ctx, s, em, ind)
         elif isinstance(s, A.Raise):
             if s.value is None:
-                if not ctx.in_handler:
+                if not ctx.in_handler or ctx.in_undo:
                     self.err(s, "RAISE without an error number is only allowed in an ERROR handler")
                 em.emit(ind, "raise _e", s.line)
             else:
                 ce = self.coerce(ctx, s.value, "num")
                 self.wrapped(ctx, em, ind, s.line, [f"raise _rerr({ce.code})"])
         elif isinstance(s, A.Retry):
-            if not ctx.in_handler:
+            if not ctx.in_handler or ctx.in_undo:
                 self.err(s, "RETRY is only allowed in an ERROR handler")
             em.emit(ind, "return 1", s.line)
         elif isinstance(s, A.TryNext):
-            if not ctx.in_handler:
+            if not ctx.in_handler or ctx.in_undo:
                 self.err(s, "TRYNEXT is only allowed in an ERROR handler")
             em.emit(ind, "return 2", s.line)
         elif isinstance(s, A.Exit):
@@ -930,7 +965,11 @@ class Compiler:
 
     def return_stmt(self, ctx, s: A.Return, em, ind):
         kind = ctx.routine.kind
-        if kind == "FUNC":
+        if ctx.in_undo:
+            if s.value is not None:
+                self.err(s.value, "RETURN in an UNDO handler takes no value")
+            em.emit(ind, "return", s.line)
+        elif kind == "FUNC":
             if s.value is None:
                 self.err(s, "RETURN in a FUNC needs a value")
             ce = self.coerce(ctx, s.value, ctx.sig.rettype)

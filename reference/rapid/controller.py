@@ -69,10 +69,17 @@ class RunResult:
     traps_run: dict
     overruns: int
     files: dict                      # file name -> text written during the run
-    stop_reason: str = "end"         # end | stop | exit | max_time
+    stop_reason: str = "end"         # end | stop | exit | max_time | outside
     statements: int = 0              # statements counted by the cost model
     max_trap_duration_s: dict = field(default_factory=dict)   # trap -> max modelled duration
     overrun_times_s: list = field(default_factory=list)
+    # What the program left behind when it ended (after its UNDO handlers, before the
+    # interpreter closes the files): see DESIGN.md, "Stopped from outside".
+    stopped_from_outside: bool = False   # stop_at_s stopped it (stop_reason "outside")
+    undo_handlers_run: list = field(default_factory=list)   # routines whose UNDO ran, in order
+    live_interrupts: list = field(default_factory=list)     # [{intno, trap, period_s, single, asleep}]
+    connected_corrections: list = field(default_factory=list)  # offset [x, y, z] per connected descriptor
+    open_files: list = field(default_factory=list)           # names of files still open
 
 
 class _IntRec:
@@ -140,7 +147,8 @@ class VirtualController:
                  start_datetime: _dt.datetime = _dt.datetime(2000, 1, 1),
                  trap_time_advances_clock: bool = False, max_write_bytes: int = MAX_WRITE_BYTES,
                  itimer_min_cyclic_s: float = ITIMER_MIN_CYCLIC_S,
-                 itimer_min_single_s: float = ITIMER_MIN_SINGLE_S):
+                 itimer_min_single_s: float = ITIMER_MIN_SINGLE_S,
+                 stop_at_s: Optional[float] = None, undo_on_exit: bool = True):
         self.prog = prog
         self.files_dir = pathlib.Path(files_dir) if files_dir is not None else None
         self.hooks = hooks or Hooks()
@@ -171,6 +179,16 @@ class VirtualController:
         # The controller refuses shorter ITimer periods; the minimum is a setting because the
         # values are recalled from ABB's ITimer page, not verified here.
         self.itimer_min_us = (int(round(itimer_min_cyclic_s * 1e6)), int(round(itimer_min_single_s * 1e6)))
+        # Test hook: at this simulated time the run is stopped from outside, as if the operator
+        # stopped the program and moved the program pointer to main; the UNDO handlers of the
+        # routines then active run, innermost first (stop_reason "outside").
+        if stop_at_s is not None and not stop_at_s >= 0:
+            raise ValueError("stop_at_s must be a time >= 0")
+        self.stop_us = None if stop_at_s is None else int(round(stop_at_s * 1e6))
+        # EXIT aborts every active routine; ABB's list of the cases that run UNDO names EXIT
+        # (recalled, unverified here), hence a setting.
+        self.undo_on_exit = bool(undo_on_exit)
+        self._routine_of_py = {r.py: r for r in prog.routines.values()}
         self.signals = {}
         for name, kind in (signals or {}).items():
             k = kind.lower()
@@ -204,6 +222,7 @@ class VirtualController:
         ns["_errno"] = 0.0
         ns["_intno"] = 0.0
         ns["_new"] = self._new_opaque
+        ns["_ABORT"] = StopProgram
         for name in dir(self):
             if name.startswith("_b_"):
                 ns[name] = getattr(self, name)
@@ -228,12 +247,26 @@ class VirtualController:
             self._close_all()
             raise RapidRuntimeError(prog.filename, 0, "ERR_STACKOVERFLOW",
                                     "routine calls nested too deeply") from None
+        left = self._left_behind()
         self._close_all()
         return RunResult(
             tp_lines=self.tp_lines, end_time_s=self.now / 1e6, traps_run=dict(self.traps_run),
             overruns=self.overruns, files=self._file_texts(), stop_reason=reason,
             statements=ns["_nst"], max_trap_duration_s=dict(self.max_trap),
-            overrun_times_s=self.overrun_times)
+            overrun_times_s=self.overrun_times, stopped_from_outside=reason == "outside",
+            undo_handlers_run=list(self.undo_run), **left)
+
+    def _left_behind(self) -> dict:
+        """Interrupts still defined, descriptors still connected, files still open."""
+        live = []
+        for n in sorted(self.ints):
+            rec = self.ints[n]
+            live.append({"intno": n, "trap": self.prog.traps.get(rec.trap, rec.trap),
+                         "period_s": rec.period_us / 1e6 if rec.period_us else None,
+                         "single": rec.single, "asleep": rec.asleep})
+        return {"live_interrupts": live,
+                "connected_corrections": [list(d.offset) for d in self.corrs if d.connected],
+                "open_files": [d.name for d in self.open_devs if d.f is not None]}
 
     def data(self, name: str):
         """Current value of module data ``name`` (after or during a run): float, bool, str,
@@ -272,6 +305,13 @@ class VirtualController:
         self.memfiles: dict[str, list] = {}
         self.write_left = self.max_write_bytes
         self.sig_values: dict[str, float] = {}
+        # The clock stops at halt_us: the time limit, or the stop from outside before it.
+        if self.stop_us is not None and self.stop_us <= self.max_us:
+            self.halt_us, self.halt_reason = self.stop_us, "outside"
+        else:
+            self.halt_us, self.halt_reason = self.max_us, "max_time"
+        self.undoing = False
+        self.undo_run: list[str] = []
 
     def _line_of(self, exc) -> int:
         fname = self.prog.code.co_filename
@@ -293,7 +333,7 @@ class VirtualController:
     # ================================================================ time and interrupts
     def _advance_to(self, t_end: int):
         heap = self.heap
-        limit = t_end if t_end <= self.max_us else self.max_us
+        limit = t_end if t_end <= self.halt_us else self.halt_us
         ns = self.ns
         while heap and heap[0][0] <= limit:
             due, _, n, gen = heapq.heappop(heap)
@@ -316,12 +356,31 @@ class VirtualController:
                 self._drain()
             if self.path_cleared and self.motion is not None:
                 return
-        if t_end > self.max_us:
-            self.now = self.max_us
-            raise StopProgram("max_time")
+        if t_end > self.halt_us:
+            self.now = self.halt_us
+            self._halt()
         if t_end > self.now:  # a wait of zero (WaitTime 0) does not reset the busy-loop guard
             self.now = t_end
             ns["_nstlim"] = ns["_nst"] + self.max_stmts
+
+    def _halt(self):
+        reason = self.halt_reason
+        # after the stop, UNDO handlers may still wait: only the time limit is left
+        self.halt_us, self.halt_reason = self.max_us, "max_time"
+        raise StopProgram(reason)
+
+    def _b_undo(self, handler, stop: StopProgram):
+        """Run one routine's UNDO handler while a stop from outside (or EXIT) unwinds it."""
+        if stop.reason == "outside" or (stop.reason == "exit" and self.undo_on_exit):
+            if not self.undoing:
+                # the program is stopped: no interrupt is delivered any more
+                self.undoing = True
+                self.heap = []
+                self.queue.clear()
+            code = getattr(handler, "__qualname__", "").split(".")[0]
+            sig = self._routine_of_py.get(code)
+            self.undo_run.append(sig.name if sig is not None else code)
+            handler()
 
     def _drain(self):
         while self.queue and self.enabled and not self.in_trap:
@@ -471,6 +530,10 @@ class VirtualController:
             if self.path_cleared:
                 # ClearPath in a trap: the motion ends where the tool is now
                 target = self.tcp_nominal()
+        except StopProgram:
+            # stopped mid-motion: the tool stays where it is
+            self.nominal = self.tcp_nominal()
+            raise
         finally:
             self.motion = None
             self.path_cleared = False

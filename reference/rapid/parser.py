@@ -268,11 +268,10 @@ class _Builder(Transformer):
         return ("error", nums, list(ch), meta.line)
 
     def undo_clause(self, meta, ch):
-        t = ch[0]
-        self._err(UnsupportedConstruct, t.line, t.column, "UNDO handlers are not supported")
+        return ("undo", list(ch[1:]), ch[0].line)
 
     def _routine(self, meta, kind, name, rtype, ch):
-        params, body, err = [], None, None
+        params, body, err, undo = [], None, None, None
         for c in ch:
             if c[0] == "params":
                 params = c[1]
@@ -280,9 +279,13 @@ class _Builder(Transformer):
                 body = c
             elif c[0] == "error":
                 err = c
+            elif c[0] == "undo":
+                undo = c
         r = A.Routine(name.line, name.column, kind, str(name), rtype, params, body[1], body[2])
         if err is not None:
             r.error_nums, r.error_body, r.error_line = err[1], err[2], err[3]
+        if undo is not None:
+            r.undo_body, r.undo_line = undo[1], undo[2]
         r.end_line = meta.end_line
         return r
 

@@ -90,8 +90,6 @@ def test_semantic_errors(rapid, body, msg):
 
 
 @pytest.mark.parametrize("body,msg", [
-    ("PROC main()\nENDPROC\nPROC p()\nUNDO\n  TPWrite \"x\";\nENDPROC",
-     "t.mod:5:1: unsupported: UNDO handlers are not supported"),
     ("PROC main()\n  GOTO lbl;\nENDPROC", "t.mod:3:3: unsupported: GOTO is not supported"),
     ("RECORD myrec\n  num a;\nENDRECORD\nPROC main()\nENDPROC",
      "t.mod:2:1: unsupported: RECORD declarations are not supported"),
