@@ -60,6 +60,10 @@ class Hooks:
     on_trap_end: Optional[Callable[[str, float], None]] = None
     output: Optional[Callable[[str, float, float], None]] = None     # (signal, value, time_s)
     on_move: Optional[Callable[[dict], None]] = None                  # one record per motion
+    # (routine, time_s) when a PROC or FUNC of the program is entered / left (left also by an
+    # error or an abort, after its UNDO handler); traps have on_trap_start / on_trap_end
+    on_call: Optional[Callable[[str, float], None]] = None
+    on_return: Optional[Callable[[str, float], None]] = None
 
 
 @dataclass
@@ -228,6 +232,8 @@ class VirtualController:
                 ns[name] = getattr(self, name)
         self.ns = ns
         exec(prog.code, ns)
+        if self.hooks.on_call is not None or self.hooks.on_return is not None:
+            self._wrap_calls(ns)
         reason = "end"
         try:
             ns["_init"]()
@@ -255,6 +261,26 @@ class VirtualController:
             statements=ns["_nst"], max_trap_duration_s=dict(self.max_trap),
             overrun_times_s=self.overrun_times, stopped_from_outside=reason == "outside",
             undo_handlers_run=list(self.undo_run), **left)
+
+    def _wrap_calls(self, ns):
+        """Route every call of a PROC or FUNC through the on_call / on_return hooks. Compiled code
+        calls routines through the namespace, so a run without these hooks pays nothing."""
+        enter, leave = self.hooks.on_call, self.hooks.on_return
+
+        def wrap(fn, name):
+            def call(*args):
+                if enter is not None:
+                    enter(name, self.now / 1e6)
+                try:
+                    return fn(*args)
+                finally:
+                    if leave is not None:
+                        leave(name, self.now / 1e6)
+            return call
+
+        for sig in self.prog.routines.values():
+            if sig.kind != "TRAP" and sig.py in ns:
+                ns[sig.py] = wrap(ns[sig.py], sig.name)
 
     def _left_behind(self) -> dict:
         """Interrupts still defined, descriptors still connected, files still open."""

@@ -292,3 +292,31 @@ def test_deepest_nesting_with_error_and_undo_handlers_compiles(rapid):
           {loops}
         ENDPROC""", stop_at_s=1)
     assert vc.data("x") == 2.0
+
+
+def test_on_call_and_on_return_bracket_each_routine(rapid):
+    """The cell switches its plant per weld routine: every PROC/FUNC entry and exit, in order,
+    with the simulated time; a routine left by the stop is left after its UNDO handler."""
+    seen = []
+    vc, res = rapid("""
+        FUNC num two()
+          RETURN 2;
+        ENDFUNC
+        PROC main()
+          weld_a;
+          weld_b;
+        ENDPROC
+        PROC weld_a()
+          WaitTime two();
+        ENDPROC
+        PROC weld_b()
+          WaitTime 3;
+        UNDO
+          TPWrite "undo b";
+        ENDPROC""", stop_at_s=4,
+        hooks=Hooks(on_call=lambda n, t: seen.append(("call", n, t)),
+                    on_return=lambda n, t: seen.append(("return", n, t)),
+                    tpwrite=lambda s: seen.append(("tp", s))))
+    assert seen == [("call", "main", 0.0), ("call", "weld_a", 0.0), ("call", "two", 0.0),
+                    ("return", "two", 0.0), ("return", "weld_a", 2.0), ("call", "weld_b", 2.0),
+                    ("tp", "undo b"), ("return", "weld_b", 4.0), ("return", "main", 4.0)]
