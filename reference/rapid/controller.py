@@ -152,7 +152,8 @@ class VirtualController:
                  trap_time_advances_clock: bool = False, max_write_bytes: int = MAX_WRITE_BYTES,
                  itimer_min_cyclic_s: float = ITIMER_MIN_CYCLIC_S,
                  itimer_min_single_s: float = ITIMER_MIN_SINGLE_S,
-                 stop_at_s: Optional[float] = None, undo_on_exit: bool = True):
+                 stop_at_s: Optional[float] = None, undo_on_exit: bool = True,
+                 clearpath_mode: str = "ends_motion"):
         self.prog = prog
         self.files_dir = pathlib.Path(files_dir) if files_dir is not None else None
         self.hooks = hooks or Hooks()
@@ -193,6 +194,10 @@ class VirtualController:
         # (recalled, unverified here), hence a setting.
         self.undo_on_exit = bool(undo_on_exit)
         self._routine_of_py = {r.py: r for r in prog.routines.values()}
+        if clearpath_mode not in ("ends_motion", "resumes"):
+            raise ValueError("clearpath_mode must be 'ends_motion' or 'resumes'")
+        # What ClearPath in a trap does to the interrupted motion instruction is unverified.
+        self.clearpath_mode = clearpath_mode
         self.signals = {}
         for name, kind in (signals or {}).items():
             k = kind.lower()
@@ -324,6 +329,8 @@ class VirtualController:
         self.rot = [1.0, 0.0, 0.0, 0.0]
         self.motion = None          # (start, target, t0_us, t1_us)
         self.path_cleared = False   # ClearPath during a motion ends that motion instruction
+        self.motion_changed = False  # a trap stopped, started or cleared the current motion
+        self.move_stopped = False    # StopMove until StartMove: the path does not advance
         self.path_corr = False      # last/current motion uses \Corr
         self.corrs: list[CorrDescr] = []
         self.open_devs: list[IODev] = []
@@ -380,7 +387,7 @@ class VirtualController:
             self._run_trap(n)
             if self.queue:
                 self._drain()
-            if self.path_cleared and self.motion is not None:
+            if self.motion_changed:
                 return
         if t_end > self.halt_us:
             self.now = self.halt_us
@@ -549,13 +556,25 @@ class VirtualController:
                 "v_mm_s": speed[0] if v is RT.ABSENT else v, "t_start_s": self.now / 1e6,
                 "t_end_s": (self.now + dur_us) / 1e6, "corr": self.path_corr,
             })
+        if dur_us < 0:
+            raise run_error("ERR_ARGVALERR", "negative time")
         self.motion = (start, target, self.now, self.now + dur_us)
         self.path_cleared = False
         try:
-            self._wait_us(dur_us)
-            if self.path_cleared:
-                # ClearPath in a trap: the motion ends where the tool is now
-                target = self.tcp_nominal()
+            while True:
+                # A trap's StopMove / StartMove / ClearPath ends the wait early (motion_changed)
+                self.motion_changed = False
+                if self.move_stopped:   # stands still until a trap's StartMove (or the time limit)
+                    self._advance_to(self.halt_us + 1)
+                else:
+                    self._advance_to(self.motion[3])
+                    if not self.motion_changed:
+                        break
+                if self.path_cleared:
+                    # ClearPath in a trap (clearpath_mode "ends_motion"): the motion
+                    # instruction ends where the tool is now
+                    target = self.tcp_nominal()
+                    break
         except StopProgram:
             # stopped mid-motion: the tool stays where it is
             self.nominal = self.tcp_nominal()
@@ -579,19 +598,34 @@ class VirtualController:
     def _b_waittime(self, t):
         self._wait_us(self._us(t, "WaitTime time"))
 
-    # StopMove / ClearPath / StartMove, as used in a trap to abandon the current motion.
-    # Modelled (unverified against a controller): StopMove and StartMove take no time;
-    # ClearPath during a motion ends that motion instruction at the current position and the
-    # program goes on with the next instruction; outside a motion it does nothing.
+    # StopMove / ClearPath / StartMove (DESIGN.md, "Motion"). StopMove: the robot stands (the
+    # clock runs, the path does not advance) until StartMove; both take no time. ClearPath
+    # (unverified, hence clearpath_mode): "ends_motion": the interrupted motion instruction ends
+    # where the tool stands and the program goes on with the next instruction; "resumes": the
+    # instruction keeps its target and the robot moves on toward it after StartMove.
     def _b_stopmove(self):
+        if self.move_stopped:
+            return
         self.move_stopped = True
+        m = self.motion
+        if m is not None:
+            # the rest of the path, from here, still takes what it had left
+            self.motion = (self.tcp_nominal_moving(), m[1], self.now, self.now + max(0, m[3] - self.now))
+            self.motion_changed = True
 
     def _b_startmove(self):
+        if not self.move_stopped:
+            return
         self.move_stopped = False
+        m = self.motion
+        if m is not None:
+            self.motion = (m[0], m[1], self.now, self.now + (m[3] - m[2]))
+            self.motion_changed = True
 
     def _b_clearpath(self):
-        if self.motion is not None:
+        if self.motion is not None and self.clearpath_mode == "ends_motion":
             self.path_cleared = True
+            self.motion_changed = True
 
     def _b_stop(self):
         raise StopProgram("stop")
@@ -608,8 +642,16 @@ class VirtualController:
         m = self.motion
         if m is None:
             return list(self.nominal)
+        if self.move_stopped:
+            return list(m[0])
+        return self.tcp_nominal_moving()
+
+    def tcp_nominal_moving(self) -> list:
+        m = self.motion
         start, target, t0, t1 = m
         s = 1.0 if t1 <= t0 else (self.now - t0) / (t1 - t0)
+        if s > 1.0:   # a trap that waited past the motion's end: the tool is at the target
+            s = 1.0
         a0, a1, a2 = start
         b0, b1, b2 = target
         return [a0 + (b0 - a0) * s, a1 + (b1 - a1) * s, a2 + (b2 - a2) * s]
