@@ -17,8 +17,15 @@ class RunInputError(ValueError):
 
 
 def register(sub) -> None:
-    r = sub.add_parser("run", help="run a RAPID module's main in the interpreter")
-    r.add_argument("module")
+    r = sub.add_parser("run", help="run a RAPID program (one or more modules of one task) in the interpreter")
+    r.add_argument("module", nargs="+", help="program modules (.mod, .prg) and system modules (.sys) of one task")
+    r.add_argument("--entry", default="main", help="the PROC (without parameters) to start (default: main)")
+    r.add_argument("--signal", action="append", default=[], metavar="NAME=KIND",
+                   help="declare a signal to the controller, KIND ai, ao, di or do (repeatable; without --job)")
+    r.add_argument("--stop-at", type=float, metavar="SECONDS",
+                   help="stop the program from outside at this simulated time (UNDO handlers then run)")
+    r.add_argument("--clearpath", choices=("ends_motion", "resumes"),
+                   help="what ClearPath does to the interrupted motion (unverified; default ends_motion)")
     r.add_argument("--job", help="run against this job's simulated plant")
     r.add_argument("--files", help="folder standing for the controller's file device (default: memory)")
     r.add_argument("--trace", help="write one line per sample (sensor, depth, TCP) to this CSV")
@@ -34,24 +41,49 @@ def register(sub) -> None:
     v.set_defaults(func=cmd_verify)
 
 
-def _load(path: Path, target: str):
+def _load(paths, target: str):
     from generator.files import InputFileError, read_input_text
 
-    try:  # a regular file of bounded size: a FIFO or /dev/zero is refused at once
-        text = read_input_text(path, encoding="latin-1")
-    except InputFileError as exc:
-        raise RunInputError(f"{path}: {exc}") from None
+    if isinstance(paths, (str, Path)):
+        paths = [paths]
+    texts = []
+    for path in paths:
+        try:  # a regular file of bounded size: a FIFO or /dev/zero is refused at once
+            texts.append((read_input_text(path, encoding="latin-1"), str(path)))
+        except InputFileError as exc:
+            raise RunInputError(f"{path}: {exc}") from None
     try:
-        return load_program(text, str(path), target=target)
+        return load_program(texts, target=target)
     except RapidSyntaxError as exc:
         raise RunInputError(str(exc)) from None
 
 
+def _signals(specs: list) -> dict:
+    out = {}
+    for spec in specs:
+        name, sep, kind = spec.partition("=")
+        if not sep or not name or kind.lower() not in ("ai", "ao", "di", "do"):
+            raise RunInputError(f"--signal {spec}: expected NAME=KIND with KIND ai, ao, di or do")
+        out[name] = kind.lower()
+    return out
+
+
 def cmd_run(args) -> int:
-    path = Path(args.module)
+    paths = [Path(m) for m in args.module]
+    path = paths[0]
     job = load_job(args.job) if args.job else None
     target = args.target or (job["job"]["target"] if job else "irc5")
-    program = _load(path, target)
+    signals = _signals(args.signal)
+    if signals and job is not None:
+        raise RunInputError("--signal: with --job the cell declares the signals (the job's wiring)")
+    program = _load(paths, target)
+    settings = {}
+    if args.stop_at is not None:
+        if not args.stop_at >= 0:
+            raise RunInputError(f"--stop-at {args.stop_at}: expected a time >= 0 s")
+        settings["stop_at_s"] = args.stop_at
+    if args.clearpath is not None:
+        settings["clearpath_mode"] = args.clearpath
     files_dir = Path(args.files) if args.files else None
     made_dir = files_dir is not None and not files_dir.exists()
     if files_dir is not None:
@@ -64,30 +96,45 @@ def cmd_run(args) -> int:
         if job is None:
             from reference.rapid import Hooks
 
-            vc = VirtualController(program, files_dir=files_dir, hooks=Hooks(tpwrite=tp))
-            result = vc.run()
+            vc = VirtualController(program, files_dir=files_dir, signals=signals, hooks=Hooks(tpwrite=tp),
+                                   **settings)
+            result = vc.run(args.entry)
             run = None
         else:
             plant = config.plant(job)
+            if args.entry.lower() != "main":
+                import inspect
+
+                if "entry" not in inspect.signature(run_cell).parameters:
+                    raise RunInputError("--entry with --job: this cell runs main only")
+                settings["entry"] = args.entry
             run = run_cell(program, config.wiring(job), plant, files_dir=files_dir, tpwrite=tp,
-                               devices=config.file_devices(job))
+                           devices=config.file_devices(job), **settings)
             result = run.result
-    except RapidSyntaxError as exc:  # found when the run starts: an undeclared signal, no PROC main
+    except (RapidSyntaxError, RunInputError) as exc:  # found when the run starts: an undeclared signal, no PROC main
         if made_dir:  # bad input creates nothing: the --files folder made above is still empty
             try:
                 files_dir.rmdir()
             except OSError:
                 pass
-        raise RunInputError(str(exc)) from None
+        msg = str(exc)
+        if program.find_routine(args.entry) is None:
+            msg += " (name the routine to start with --entry)" if args.entry.lower() == "main" else ""
+        raise RunInputError(msg) from None
     except RapidRuntimeError as exc:
         print(f"fswgen: {exc}", file=sys.stderr)
         return 1
     traps = ", ".join(f"{n} {c}" for n, c in result.traps_run.items()) or "no traps"
     ended = {"max_time": "stopped by the time limit", "stop": "stopped by Stop", "exit": "ended by EXIT",
-             "outside": "stopped from outside (--stop-at), UNDO handlers run"}
-    how = ended.get(result.stop_reason, "main returned")
+             "outside": "stopped from outside (--stop-at)"}
+    how = ended.get(result.stop_reason, f"{args.entry} returned")
     print(f"fswgen: {path}: {how} at t = {result.end_time_s:.3f} s ({result.stop_reason}); {traps};"
           f" {result.overruns} trap overrun(s)", file=sys.stderr)
+    if result.stopped_from_outside:
+        left = [f"{len(result.live_interrupts)} interrupt(s)", f"{len(result.connected_corrections)} connected"
+                f" correction(s)", f"{len(result.open_files)} open file(s)"]
+        ran = ", ".join(result.undo_handlers_run) or "none"
+        print(f"fswgen: {path}: UNDO handlers run: {ran}; left behind: {', '.join(left)}", file=sys.stderr)
     for name, text in sorted(result.files.items()):
         where = files_dir / name if files_dir else "memory only; --files DIR keeps it"
         print(f"fswgen: wrote {name}: {text.count(chr(10))} lines ({where})", file=sys.stderr)
@@ -100,7 +147,7 @@ def cmd_run(args) -> int:
             print("fswgen: --plot: nothing plotted (it plots a weld module's log; for step tests see"
                   " fswgen identify --plot)", file=sys.stderr)
     if result.stop_reason == "max_time":  # cut off, not finished: the run did not do its job
-        print(f"fswgen: {path}: stopped by the time limit at t = {result.end_time_s:.3f} s: main did not return",
+        print(f"fswgen: {path}: stopped by the time limit at t = {result.end_time_s:.3f} s: {args.entry} did not return",
               file=sys.stderr)
         return 1
     return 0

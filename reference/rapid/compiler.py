@@ -83,6 +83,8 @@ class RSig:
     builtin: Optional[Callable] = None
     irc5_only: bool = False
     node: object = None
+    module: str = ""          # declaring module (user routines)
+    filename: str = ""
 
 
 @dataclass
@@ -109,21 +111,48 @@ class LV:
 # ====================================================================== program
 @dataclass
 class Program:
-    filename: str
-    module: A.Module
+    filename: str             # the first module's file (the only one for a one-module program)
+    module: A.Module          # the first module
     source: str
     code: object
-    linemap: list
-    routines: dict            # lower name -> RSig
-    traps: dict               # lower name -> declared name
-    signal_refs: list         # (lower name, kind, line, col, declared spelling)
+    linemap: list             # Python line -> RAPID line
+    routines: dict            # lower name -> RSig: the global routines (every routine of module 0)
+    traps: dict               # Python name of a TRAP -> declared name
+    signal_refs: list         # (lower name, kind, line, col, declared spelling, file)
     target: str
     settings: dict = field(default_factory=dict)
+    modules: list = field(default_factory=list)     # every module, in initialisation order
+    filenames: list = field(default_factory=list)   # their files, same order
+    filemap: list = field(default_factory=list)     # Python line -> index in filenames
+    local_routines: dict = field(default_factory=dict)  # module (lower) -> {lower name: RSig} of LOCAL routines
+    data_names: dict = field(default_factory=dict)  # lower name -> [(module, Python name)] of module data
+    init_names: list = field(default_factory=list)  # per-module data initialisers, in order
 
     def rapid_line(self, pyline: int) -> int:
         if 1 <= pyline <= len(self.linemap):
             return self.linemap[pyline - 1]
         return 0
+
+    def rapid_file(self, pyline: int) -> str:
+        if 1 <= pyline <= len(self.filemap):
+            return self.filenames[self.filemap[pyline - 1]]
+        return self.filename
+
+    def all_routines(self) -> list:
+        """Every routine of the program (global and LOCAL)."""
+        out = {id(r): r for r in self.routines.values()}
+        for table in self.local_routines.values():
+            out.update((id(r), r) for r in table.values())
+        return list(out.values())
+
+    def find_routine(self, name: str):
+        """The routine ``name``: a global one, else the one LOCAL routine of that name (None if
+        there is none or several modules have one)."""
+        key = name.lower()
+        if key in self.routines:
+            return self.routines[key]
+        found = [t[key] for t in self.local_routines.values() if key in t]
+        return found[0] if len(found) == 1 else None
 
 
 # ====================================================================== emitter
@@ -210,21 +239,34 @@ class _Ctx:
         return f"{base}{next(self.tmp)}"
 
 
+class _Shared:
+    """What the modules of one program see of each other: their global data and routines."""
+
+    def __init__(self):
+        self.data: dict[str, Sym] = {}
+        self.routines: dict[str, RSig] = {}
+        self.declared_at: dict[str, tuple] = {}   # lower name -> (file, line, col) of a global
+        self.signal_refs: list = []
+        self.builtins = _builtins()
+
+
 class Compiler:
     def __init__(self, module: A.Module, filename: str, target: str, short_circuit: bool,
-                 count_statements: bool = True):
+                 count_statements: bool = True, shared: Optional[_Shared] = None, index: int = 0):
         self.m = module
         self.fn = filename
         self.target = target
         self.short_circuit = short_circuit
         self.count = count_statements
-        self.data: dict[str, Sym] = {}
-        self.routines: dict[str, RSig] = {}
-        self.signal_refs: list = []
+        self.shared = shared if shared is not None else _Shared()
+        self.index = index       # LOCAL names get Python names v<index>_ / r<index>_
+        self.data: dict[str, Sym] = {}         # this module's data (LOCAL and global)
+        self.routines: dict[str, RSig] = {}    # this module's routines (LOCAL and global)
+        self.signal_refs: list = self.shared.signal_refs
         self.out = Emitter()
         self.ixmaps: set = set()
         self._const_ns = dict(RT.BASE_NS)
-        self.builtins = _builtins()
+        self.builtins = self.shared.builtins
         self.module_values = 0   # scalar values of the module data (bounded)
 
     # ------------------------------------------------------------ errors
@@ -239,6 +281,8 @@ class Compiler:
     def lookup_data(self, key: str) -> Optional[Sym]:
         if key in self.data:
             return self.data[key]
+        if key in self.shared.data:
+            return self.shared.data[key]
         if key in PREDEFINED:
             t, v = PREDEFINED[key]
             return Sym("predef", key, t, py=f"P_{key}", storage="CONST")
@@ -256,6 +300,8 @@ class Compiler:
     def lookup_routine(self, key: str) -> Optional[RSig]:
         if key in self.routines:
             return self.routines[key]
+        if key in self.shared.routines:
+            return self.shared.routines[key]
         return self.builtins.get(key)
 
     # ------------------------------------------------------------ types
@@ -266,25 +312,30 @@ class Compiler:
         if t == "switch" and not allow_switch:
             self.err(node, "type switch is only allowed for optional parameters")
         if not known_type(t):
-            if self.lookup_routine(t) is not None or t in self.data:
+            if self.lookup_routine(t) is not None or self.lookup_data(t) is not None:
                 self.err(node, f"'{name}' is not a data type")
             self.err(node, f"unknown data type '{name}'")
         return canon(t)
 
     # ================================================================ entry
-    def compile(self) -> Program:
+    def declare(self):
+        """Phase 1: this module's data names and routine signatures (RAPID names are visible
+        in the whole module, the global ones in every module of the program)."""
         m = self.m
-        # module data and routine signatures first: RAPID names are module-global.
         for d in m.decls:
             key = d.name.lower()
             self._check_new_name(key, d)
             self.data[key] = None   # reserve
+            self._declare_global(key, d)
         for r in m.routines:
             key = r.name.lower()
             self._check_new_name(key, r)
             if key in self.data:
                 self.err(r, f"'{r.name}' is already declared as data")
-            sig = RSig(r.name, r.kind, [], py=f"r_{key}", node=r)
+            py = f"r_{key}" if r.scope != "LOCAL" else f"r{self.index}_{key}"
+            sig = RSig(r.name, r.kind, [], py=py, node=r)
+            sig.module = m.name
+            sig.filename = self.fn
             if r.kind == "FUNC":
                 sig.rettype = self.resolve_type(r.return_type, r)
                 if sig.rettype in OPAQUE or sig.rettype in SIGNALS:
@@ -301,31 +352,36 @@ class Compiler:
                 if n in names[:i]:
                     self.err(r.params[i], f"parameter '{r.params[i].name}' declared twice")
             self.routines[key] = sig
+            self._declare_global(key, r)
+            if r.scope != "LOCAL":
+                self.shared.routines[key] = sig
         for k in [k for k, v in self.data.items() if v is None]:
             del self.data[k]
 
+    def _declare_global(self, key, node):
+        """A global name may be declared in one module only (LOCAL names are the module's own)."""
+        if node.scope == "LOCAL":
+            return
+        there = self.shared.declared_at.get(key)
+        if there is not None:
+            f, line, col = there
+            self.err(node, f"global '{node.name}' is also declared at {f}:{line}:{col}"
+                           f" (make one of them LOCAL or rename it)")
+        self.shared.declared_at[key] = (self.fn, node.line, node.col)
+
+    def compile_data(self):
+        """Phase 2: module data (a module's initial values may use CONST data of its own or of
+        a module initialised before it)."""
         self._compile_module_data()
-        for r in m.routines:
+
+    def compile_routines(self):
+        """Phase 3: the routines."""
+        for r in self.m.routines:
             self._compile_routine(r)
 
-        src_lines, linemap = [], []
-        prologue = [(0, f"_IXM{n} = _ixmap({n})", m.line) for n in sorted(self.ixmaps)]
-        for ind, text, rl in prologue + self.out.lines:
-            src_lines.append("    " * ind + text)
-            linemap.append(rl)
-        source = "\n".join(src_lines) + "\n"
-        try:
-            code = compile(source, f"<rapid {self.fn}>", "exec")
-        except (SyntaxError, RecursionError, MemoryError) as exc:
-            # A backstop: the parser's nesting bounds keep the generated Python inside CPython's
-            # static limits (nested blocks, indentation, brackets); name the RAPID line anyway.
-            pyline = getattr(exc, "lineno", None) or 0
-            rline = linemap[pyline - 1] if 1 <= pyline <= len(linemap) else m.line
-            raise RapidSemanticError(self.fn, rline, 1, "nesting too deep: the statement is too"
-                                                        " complex for this interpreter") from None
-        traps = {k: s.name for k, s in self.routines.items() if s.kind == "TRAP"}
-        return Program(self.fn, m, source, code, linemap, self.routines, traps,
-                       self.signal_refs, self.target)
+    def lines(self) -> list:
+        prologue = [(0, f"_IXM{n} = _ixmap({n})", self.m.line) for n in sorted(self.ixmaps)]
+        return prologue + self.out.lines
 
     def _check_new_name(self, key, node):
         if key in self.data or key in self.routines:
@@ -409,16 +465,19 @@ class Compiler:
             key = d.name.lower()
             t = self._decl_type(ctx, d)
             ce = self._init_code(ctx, d, t)
-            sym = Sym("global", d.name, t, py=f"v_{key}", storage=d.storage, line=d.line, col=d.col)
+            py = f"v_{key}" if d.scope != "LOCAL" else f"v{self.index}_{key}"
+            sym = Sym("global", d.name, t, py=py, storage=d.storage, line=d.line, col=d.col)
             if d.storage == "CONST" and ce.isconst and isinstance(t, str) and sym.scalar:
                 sym.kind, sym.value = "const", ce.const
             self.data[key] = sym
+            if d.scope != "LOCAL":
+                self.shared.data[key] = sym
             code = ce.code
             if not isinstance(t, str) or is_record(t):
                 code = f"_copy({code})"   # never alias predefined or other data
             body.emit(1, f"{sym.py} = {code}", d.line)
             names.append(sym.py)
-        self.out.emit(0, "def _init():", self.m.line)
+        self.out.emit(0, f"def _init{self.index}():", self.m.line)
         if names:
             self.out.emit(1, "global " + ", ".join(names), self.m.line)
         self.out.emit(1, "pass", self.m.line)
@@ -450,7 +509,7 @@ class Compiler:
             key = d.name.lower()
             if key in scope:
                 self.err(d, f"'{d.name}' is declared twice")
-            if self.lookup_routine(key) is not None and key not in self.routines:
+            if key in self.builtins:
                 self.err(d, f"'{d.name}' is the name of a predefined routine")
             scope[key] = Sym("pending", d.name, None)
         for k in [k for k, v in scope.items() if v.kind == "pending"]:
@@ -728,11 +787,11 @@ class Compiler:
                 self.err(s.target, "CONNECT needs an intnum variable")
             if lv.root.storage != "VAR" and lv.root.kind != "param":
                 self.err(s.target, "CONNECT needs a VAR intnum variable")
-            tsig = self.routines.get(s.trap.lower())
+            tsig = self.lookup_routine(s.trap.lower())
             if tsig is None or tsig.kind != "TRAP":
                 self.err((s.trap_line, s.trap_col), f"unknown trap routine '{s.trap}'")
             ctx.globals_assigned |= set(lv.globals_)
-            self.wrapped(ctx, em, ind, s.line, [f"_b_connect({lv.ref}, {tsig.name.lower()!r})"])
+            self.wrapped(ctx, em, ind, s.line, [f"_b_connect({lv.ref}, {tsig.py!r})"])
         else:  # pragma: no cover - parser produces no other statements
             self.unsupported(s, f"statement {type(s).__name__}")
 
@@ -1329,7 +1388,7 @@ def _builtins() -> dict:
         s = ctx.lookup(e.key)
         if s is not None:
             c.err(e, f"'{e.name}' is not a signal ({kind})")
-        c.signal_refs.append((e.key, kind, e.line, e.col, e.name))
+        c.signal_refs.append((e.key, kind, e.line, e.col, e.name, c.fn))
         return repr(e.key)
 
     def simple(pyname, names):
@@ -1535,7 +1594,7 @@ def simple_f(pyname, names, rettype):
                 if not isinstance(a.value, A.Name) or ctx.lookup(a.value.key) is not None:
                     c.err(a.value, f"expected a {p.type} signal name")
                 c.signal_refs.append((a.value.key, p.type, a.value.line, a.value.col,
-                                      a.value.name))
+                                      a.value.name, c.fn))
                 out[k] = repr(a.value.key)
             else:
                 out[k] = c.coerce(ctx, a.value, p.type).code
@@ -1549,13 +1608,85 @@ def _is_lit(c, ctx, e) -> bool:
 
 def compile_module(module: A.Module, filename: str, target: str = "irc5",
                    short_circuit: bool = False, count_statements: bool = True) -> Program:
+    return compile_modules([(module, filename)], target, short_circuit, count_statements)
+
+
+def is_system_module(module: A.Module, filename: str) -> bool:
+    """A system module: the SYSMODULE attribute or a .sys file."""
+    return "SYSMODULE" in module.attrs or filename.lower().endswith(".sys")
+
+
+def compile_modules(modules: list, target: str = "irc5", short_circuit: bool = False,
+                    count_statements: bool = True) -> Program:
+    """Compile the modules [(Module, filename), ...] of one task into one Program. System
+    modules are initialised first, then the program modules, each group in the given order."""
     if target not in ("irc5", "s4c"):
         raise ValueError(f"target must be 'irc5' or 's4c', not {target!r}")
-    c = Compiler(module, filename, target, short_circuit, count_statements)
+    if not modules:
+        raise ValueError("no modules to load")
+    order = ([mf for mf in modules if is_system_module(*mf)]
+             + [mf for mf in modules if not is_system_module(*mf)])
+    shared = _Shared()
+    comps = [Compiler(m, fn, target, short_circuit, count_statements, shared, i)
+             for i, (m, fn) in enumerate(order)]
+    seen_modules = {}
+    for c in comps:
+        key = c.m.name.lower()
+        if key in seen_modules:
+            raise RapidSemanticError(c.fn, c.m.line, c.m.col, f"module '{c.m.name}' is also loaded from {seen_modules[key]}")
+        seen_modules[key] = c.fn
     try:
-        p = c.compile()
+        for c in comps:
+            c.declare()
+        mains = [(c, r) for c in comps for r in c.m.routines if r.name.lower() == "main"]
+        if len(mains) > 1:
+            (c0, r0), (c1, r1) = mains[:2]
+            raise RapidSemanticError(c1.fn, r1.line, r1.col, f"a second main: the program already has"
+                                                           f" main at {c0.fn}:{r0.line}:{r0.col}")
+        for c in comps:
+            c.compile_data()
+        for c in comps:
+            c.compile_routines()
     except RecursionError:  # a backstop: the parser's nesting bounds keep programs below this
-        raise RapidSemanticError(filename, module.line, module.col,
+        raise RapidSemanticError(comps[0].fn, comps[0].m.line, comps[0].m.col,
                                  "nesting too deep: the module is too complex for this interpreter") from None
+    src_lines, linemap, filemap = [], [], []
+    for i, c in enumerate(comps):
+        for ind, text, rl in c.lines():
+            src_lines.append("    " * ind + text)
+            linemap.append(rl)
+            filemap.append(i)
+    source = "\n".join(src_lines) + "\n"
+    filenames = [c.fn for c in comps]
+    try:
+        code = compile(source, f"<rapid {filenames[0]}>", "exec")
+    except (SyntaxError, RecursionError, MemoryError) as exc:
+        # A backstop: the parser's nesting bounds keep the generated Python inside CPython's
+        # static limits (nested blocks, indentation, brackets); name the RAPID line anyway.
+        pyline = getattr(exc, "lineno", None) or 0
+        ok = 1 <= pyline <= len(linemap)
+        where = filenames[filemap[pyline - 1]] if ok else filenames[0]
+        rline = linemap[pyline - 1] if ok else comps[0].m.line
+        raise RapidSemanticError(where, rline, 1, "nesting too deep: the statement is too"
+                                                  " complex for this interpreter") from None
+    traps = {}
+    local_routines = {}
+    data_names: dict = {}
+    for c in comps:
+        for k, sig in c.routines.items():
+            if sig.kind == "TRAP":
+                traps[sig.py] = sig.name
+        local_routines[c.m.name.lower()] = {k: sig for k, sig in c.routines.items()
+                                            if sig.py != f"r_{k}"}
+        for k, sym in c.data.items():
+            data_names.setdefault(k, []).append((c.m.name, sym.py))
+    routines = dict(shared.routines)
+    for k, sig in local_routines.get(comps[0].m.name.lower(), {}).items() if len(comps) == 1 else ():
+        routines[k] = sig   # one module: every routine by its name, as before
+    first = modules[0]   # as given: named in messages about the whole program
+    p = Program(first[1], first[0], source, code, linemap, routines, traps, shared.signal_refs,
+                target, modules=[c.m for c in comps], filenames=filenames, filemap=filemap,
+                local_routines=local_routines, data_names=data_names,
+                init_names=[f"_init{i}" for i in range(len(comps))])
     p.settings = {"short_circuit": short_circuit}
     return p

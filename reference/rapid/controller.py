@@ -193,7 +193,7 @@ class VirtualController:
         # EXIT aborts every active routine; ABB's list of the cases that run UNDO names EXIT
         # (recalled, unverified here), hence a setting.
         self.undo_on_exit = bool(undo_on_exit)
-        self._routine_of_py = {r.py: r for r in prog.routines.values()}
+        self._routine_of_py = {r.py: r for r in prog.all_routines()}
         if clearpath_mode not in ("ends_motion", "resumes"):
             raise ValueError("clearpath_mode must be 'ends_motion' or 'resumes'")
         # What ClearPath in a trap does to the interrupted motion instruction is unverified.
@@ -205,22 +205,26 @@ class VirtualController:
             if k not in _SIGNAL_KINDS.values():
                 raise ValueError(f"signal {name!r}: kind must be ai/ao/di/do, not {kind!r}")
             self.signals[name.lower()] = (name, k)
-        for key, kind, line, col, spelled in prog.signal_refs:
+        for key, kind, line, col, spelled, fname in prog.signal_refs:
             if key not in self.signals:
-                raise RapidSemanticError(prog.filename, line, col,
+                raise RapidSemanticError(fname, line, col,
                                          f"undeclared signal '{spelled}'")
             if self.signals[key][1] != kind:
-                raise RapidSemanticError(prog.filename, line, col,
+                raise RapidSemanticError(fname, line, col,
                                          f"signal '{spelled}' is a {self.signals[key][1]}, "
                                          f"expected a {kind}")
 
     # ================================================================ running
     def run(self, entry: str = "main") -> RunResult:
         prog = self.prog
-        sig = prog.routines.get(entry.lower())
-        if sig is None or sig.kind != "PROC" or any(not p.optional for p in sig.params):
-            node = sig.node if sig is not None else None
-            raise RapidSemanticError(prog.filename, getattr(node, "line", 1) or 1, getattr(node, "col", 1) or 1,
+        sig = prog.find_routine(entry)
+        if sig is None:
+            raise RapidSemanticError(prog.filename, 1, 1, f"the entry routine '{entry}' must be a PROC without"
+                                                          f" parameters: no PROC {entry} in the program")
+        if sig.kind != "PROC" or any(not p.optional for p in sig.params):
+            node = sig.node
+            raise RapidSemanticError(sig.filename or prog.filename, getattr(node, "line", 1) or 1,
+                                     getattr(node, "col", 1) or 1,
                                      f"the entry routine '{entry}' must be a PROC without parameters")
         self._reset()
         ns = dict(RT.BASE_NS)
@@ -241,19 +245,18 @@ class VirtualController:
             self._wrap_calls(ns)
         reason = "end"
         try:
-            ns["_init"]()
+            for init in prog.init_names:   # module data, module by module
+                ns[init]()
             ns[sig.py](*(RT.ABSENT for _ in sig.params))
         except StopProgram as s:
             reason = s.reason
         except FatalError as f:
             self._close_all()
-            raise RapidRuntimeError(prog.filename, self._line_of(f.tb_exc or f), f.errname,
-                                    f.message) from None
+            raise RapidRuntimeError(*self._where(f.tb_exc or f), f.errname, f.message) from None
         except RT.CATCH as e:
             self._close_all()
             e = RT.conv(e)
-            raise RapidRuntimeError(prog.filename, self._line_of(e), errname(e.errno),
-                                    e.message or "error") from None
+            raise RapidRuntimeError(*self._where(e), errname(e.errno), e.message or "error") from None
         except RecursionError:
             self._close_all()
             raise RapidRuntimeError(prog.filename, 0, "ERR_STACKOVERFLOW",
@@ -283,7 +286,7 @@ class VirtualController:
                         leave(name, self.now / 1e6)
             return call
 
-        for sig in self.prog.routines.values():
+        for sig in self.prog.all_routines():
             if sig.kind != "TRAP" and sig.py in ns:
                 ns[sig.py] = wrap(ns[sig.py], sig.name)
 
@@ -299,16 +302,25 @@ class VirtualController:
                 "connected_corrections": [list(d.offset) for d in self.corrs if d.connected],
                 "open_files": [d.name for d in self.open_devs if d.f is not None]}
 
-    def data(self, name: str):
+    def data(self, name: str, module: Optional[str] = None):
         """Current value of module data ``name`` (after or during a run): float, bool, str,
-        nested lists for records/arrays."""
+        nested lists for records/arrays. LOCAL data are found by name when one module has
+        them, else name the module."""
         ns = getattr(self, "ns", None)
         if ns is None:
             raise RuntimeError("the program has not run")
-        key = "v_" + name.lower()
-        if key not in ns:
-            raise KeyError(f"no module data {name!r}")
-        return ns[key]
+        found = self.prog.data_names.get(name.lower(), [])
+        if module is not None:
+            found = [f for f in found if f[0].lower() == module.lower()]
+        glob = [f for f in found if f[1] == "v_" + name.lower()]
+        if glob:
+            found = glob
+        if not found:
+            raise KeyError(f"no module data {name!r}" + (f" in module {module}" if module else ""))
+        if len(found) > 1:
+            raise KeyError(f"module data {name!r} is LOCAL in modules {', '.join(m for m, _ in found)}:"
+                           f" name the module")
+        return ns[found[0][1]]
 
     def _reset(self):
         self.now = 0
@@ -347,14 +359,18 @@ class VirtualController:
         self.undo_run: list[str] = []
 
     def _line_of(self, exc) -> int:
+        return self._where(exc)[1]
+
+    def _where(self, exc) -> tuple:
+        """(RAPID file, line) of the innermost RAPID frame of the exception's traceback."""
         fname = self.prog.code.co_filename
         tb = getattr(exc, "__traceback__", None)
-        line = 0
+        where = (self.prog.filename, 0)
         while tb is not None:
             if tb.tb_frame.f_code.co_filename == fname:
-                line = self.prog.rapid_line(tb.tb_lineno)
+                where = (self.prog.rapid_file(tb.tb_lineno), self.prog.rapid_line(tb.tb_lineno))
             tb = tb.tb_next
-        return line
+        return where
 
     def _new_opaque(self, t):
         return {"iodev": IODev, "clock": Clock, "corrdescr": CorrDescr}[t]()
@@ -427,7 +443,7 @@ class VirtualController:
             raise FatalError("ERR_UNKINO", f"interrupt {n} fired with no connected trap")
         ns = self.ns
         name = self.prog.traps[rec.trap]
-        fn = ns["r_" + rec.trap]
+        fn = ns[rec.trap]
         h = self.hooks
         self.in_trap = True
         ns["_intno"] = float(n)
