@@ -663,8 +663,8 @@ class VirtualController:
         return self.tcp_nominal_moving()
 
     def tcp_nominal_moving(self) -> list:
-        m = self.motion
-        start, target, t0, t1 = m
+        """Where the current motion has the TCP now if it is not stopped."""
+        start, target, t0, t1 = self.motion
         s = 1.0 if t1 <= t0 else (self.now - t0) / (t1 - t0)
         if s > 1.0:   # a trap that waited past the motion's end: the tool is at the target
             s = 1.0
