@@ -64,6 +64,9 @@ class Hooks:
     # error or an abort, after its UNDO handler); traps have on_trap_start / on_trap_end
     on_call: Optional[Callable[[str, float], None]] = None
     on_return: Optional[Callable[[str, float], None]] = None
+    # only these routines (names, any case) call on_call / on_return; None: every PROC and FUNC
+    # (a cell that needs only its weld entry routines keeps the other calls unwrapped)
+    call_routines: Optional[frozenset] = None
 
 
 @dataclass
@@ -286,7 +289,11 @@ class VirtualController:
                         leave(name, self.now / 1e6)
             return call
 
+        only = self.hooks.call_routines
+        only = None if only is None else {n.lower() for n in only}
         for sig in self.prog.all_routines():
+            if only is not None and sig.name.lower() not in only:
+                continue
             if sig.kind != "TRAP" and sig.py in ns:
                 ns[sig.py] = wrap(ns[sig.py], sig.name)
 

@@ -320,3 +320,18 @@ def test_on_call_and_on_return_bracket_each_routine(rapid):
     assert seen == [("call", "main", 0.0), ("call", "weld_a", 0.0), ("call", "two", 0.0),
                     ("return", "two", 0.0), ("return", "weld_a", 2.0), ("call", "weld_b", 2.0),
                     ("tp", "undo b"), ("return", "weld_b", 4.0), ("return", "main", 4.0)]
+
+
+def test_call_routines_limits_the_hooks_to_the_routines_named(rapid):
+    seen = []
+    rapid("""
+        PROC main()
+          a;
+          b;
+        ENDPROC
+        PROC a()
+        ENDPROC
+        PROC b()
+          a;
+        ENDPROC""", hooks=Hooks(on_call=lambda n, t: seen.append(n), call_routines=frozenset({"A", "main"})))
+    assert seen == ["main", "a", "a"]
