@@ -60,6 +60,13 @@ class Hooks:
     on_trap_end: Optional[Callable[[str, float], None]] = None
     output: Optional[Callable[[str, float, float], None]] = None     # (signal, value, time_s)
     on_move: Optional[Callable[[dict], None]] = None                  # one record per motion
+    # (routine, time_s) when a PROC or FUNC of the program is entered / left (left also by an
+    # error or an abort, after its UNDO handler); traps have on_trap_start / on_trap_end
+    on_call: Optional[Callable[[str, float], None]] = None
+    on_return: Optional[Callable[[str, float], None]] = None
+    # only these routines (names, any case) call on_call / on_return; None: every PROC and FUNC
+    # (a cell that needs only its weld entry routines keeps the other calls unwrapped)
+    call_routines: Optional[frozenset] = None
 
 
 @dataclass
@@ -69,10 +76,17 @@ class RunResult:
     traps_run: dict
     overruns: int
     files: dict                      # file name -> text written during the run
-    stop_reason: str = "end"         # end | stop | exit | max_time
+    stop_reason: str = "end"         # end | stop | exit | max_time | outside
     statements: int = 0              # statements counted by the cost model
     max_trap_duration_s: dict = field(default_factory=dict)   # trap -> max modelled duration
     overrun_times_s: list = field(default_factory=list)
+    # What the program left behind when it ended (after its UNDO handlers, before the
+    # interpreter closes the files): see DESIGN.md, "Stopped from outside".
+    stopped_from_outside: bool = False   # stop_at_s stopped it (stop_reason "outside")
+    undo_handlers_run: list = field(default_factory=list)   # routines whose UNDO ran, in order
+    live_interrupts: list = field(default_factory=list)     # [{intno, trap, period_s, single, asleep}]
+    connected_corrections: list = field(default_factory=list)  # offset [x, y, z] per connected descriptor
+    open_files: list = field(default_factory=list)           # names of files still open
 
 
 class _IntRec:
@@ -140,7 +154,9 @@ class VirtualController:
                  start_datetime: _dt.datetime = _dt.datetime(2000, 1, 1),
                  trap_time_advances_clock: bool = False, max_write_bytes: int = MAX_WRITE_BYTES,
                  itimer_min_cyclic_s: float = ITIMER_MIN_CYCLIC_S,
-                 itimer_min_single_s: float = ITIMER_MIN_SINGLE_S):
+                 itimer_min_single_s: float = ITIMER_MIN_SINGLE_S,
+                 stop_at_s: Optional[float] = None, undo_on_exit: bool = True,
+                 clearpath_mode: str = "ends_motion"):
         self.prog = prog
         self.files_dir = pathlib.Path(files_dir) if files_dir is not None else None
         self.hooks = hooks or Hooks()
@@ -171,6 +187,20 @@ class VirtualController:
         # The controller refuses shorter ITimer periods; the minimum is a setting because the
         # values are recalled from ABB's ITimer page, not verified here.
         self.itimer_min_us = (int(round(itimer_min_cyclic_s * 1e6)), int(round(itimer_min_single_s * 1e6)))
+        # Test hook: at this simulated time the run is stopped from outside, as if the operator
+        # stopped the program and moved the program pointer to main; the UNDO handlers of the
+        # routines then active run, innermost first (stop_reason "outside").
+        if stop_at_s is not None and not stop_at_s >= 0:
+            raise ValueError("stop_at_s must be a time >= 0")
+        self.stop_us = None if stop_at_s is None else int(round(stop_at_s * 1e6))
+        # EXIT aborts every active routine; ABB's list of the cases that run UNDO names EXIT
+        # (recalled, unverified here), hence a setting.
+        self.undo_on_exit = bool(undo_on_exit)
+        self._routine_of_py = {r.py: r for r in prog.all_routines()}
+        if clearpath_mode not in ("ends_motion", "resumes"):
+            raise ValueError("clearpath_mode must be 'ends_motion' or 'resumes'")
+        # What ClearPath in a trap does to the interrupted motion instruction is unverified.
+        self.clearpath_mode = clearpath_mode
         self.signals = {}
         for name, kind in (signals or {}).items():
             k = kind.lower()
@@ -178,22 +208,26 @@ class VirtualController:
             if k not in _SIGNAL_KINDS.values():
                 raise ValueError(f"signal {name!r}: kind must be ai/ao/di/do, not {kind!r}")
             self.signals[name.lower()] = (name, k)
-        for key, kind, line, col, spelled in prog.signal_refs:
+        for key, kind, line, col, spelled, fname in prog.signal_refs:
             if key not in self.signals:
-                raise RapidSemanticError(prog.filename, line, col,
+                raise RapidSemanticError(fname, line, col,
                                          f"undeclared signal '{spelled}'")
             if self.signals[key][1] != kind:
-                raise RapidSemanticError(prog.filename, line, col,
+                raise RapidSemanticError(fname, line, col,
                                          f"signal '{spelled}' is a {self.signals[key][1]}, "
                                          f"expected a {kind}")
 
     # ================================================================ running
     def run(self, entry: str = "main") -> RunResult:
         prog = self.prog
-        sig = prog.routines.get(entry.lower())
-        if sig is None or sig.kind != "PROC" or any(not p.optional for p in sig.params):
-            node = sig.node if sig is not None else None
-            raise RapidSemanticError(prog.filename, getattr(node, "line", 1) or 1, getattr(node, "col", 1) or 1,
+        sig = prog.find_routine(entry)
+        if sig is None:
+            raise RapidSemanticError(prog.filename, 1, 1, f"the entry routine '{entry}' must be a PROC without"
+                                                          f" parameters: no PROC {entry} in the program")
+        if sig.kind != "PROC" or any(not p.optional for p in sig.params):
+            node = sig.node
+            raise RapidSemanticError(sig.filename or prog.filename, getattr(node, "line", 1) or 1,
+                                     getattr(node, "col", 1) or 1,
                                      f"the entry routine '{entry}' must be a PROC without parameters")
         self._reset()
         ns = dict(RT.BASE_NS)
@@ -204,47 +238,96 @@ class VirtualController:
         ns["_errno"] = 0.0
         ns["_intno"] = 0.0
         ns["_new"] = self._new_opaque
+        ns["_ABORT"] = StopProgram
         for name in dir(self):
             if name.startswith("_b_"):
                 ns[name] = getattr(self, name)
         self.ns = ns
         exec(prog.code, ns)
+        if self.hooks.on_call is not None or self.hooks.on_return is not None:
+            self._wrap_calls(ns)
         reason = "end"
         try:
-            ns["_init"]()
+            for init in prog.init_names:   # module data, module by module
+                ns[init]()
             ns[sig.py](*(RT.ABSENT for _ in sig.params))
         except StopProgram as s:
             reason = s.reason
         except FatalError as f:
             self._close_all()
-            raise RapidRuntimeError(prog.filename, self._line_of(f.tb_exc or f), f.errname,
-                                    f.message) from None
+            raise RapidRuntimeError(*self._where(f.tb_exc or f), f.errname, f.message) from None
         except RT.CATCH as e:
             self._close_all()
             e = RT.conv(e)
-            raise RapidRuntimeError(prog.filename, self._line_of(e), errname(e.errno),
-                                    e.message or "error") from None
+            raise RapidRuntimeError(*self._where(e), errname(e.errno), e.message or "error") from None
         except RecursionError:
             self._close_all()
             raise RapidRuntimeError(prog.filename, 0, "ERR_STACKOVERFLOW",
                                     "routine calls nested too deeply") from None
+        left = self._left_behind()
         self._close_all()
         return RunResult(
             tp_lines=self.tp_lines, end_time_s=self.now / 1e6, traps_run=dict(self.traps_run),
             overruns=self.overruns, files=self._file_texts(), stop_reason=reason,
             statements=ns["_nst"], max_trap_duration_s=dict(self.max_trap),
-            overrun_times_s=self.overrun_times)
+            overrun_times_s=self.overrun_times, stopped_from_outside=reason == "outside",
+            undo_handlers_run=list(self.undo_run), **left)
 
-    def data(self, name: str):
+    def _wrap_calls(self, ns):
+        """Route every call of a PROC or FUNC through the on_call / on_return hooks. Compiled code
+        calls routines through the namespace, so a run without these hooks pays nothing."""
+        enter, leave = self.hooks.on_call, self.hooks.on_return
+
+        def wrap(fn, name):
+            def call(*args):
+                if enter is not None:
+                    enter(name, self.now / 1e6)
+                try:
+                    return fn(*args)
+                finally:
+                    if leave is not None:
+                        leave(name, self.now / 1e6)
+            return call
+
+        only = self.hooks.call_routines
+        only = None if only is None else {n.lower() for n in only}
+        for sig in self.prog.all_routines():
+            if only is not None and sig.name.lower() not in only:
+                continue
+            if sig.kind != "TRAP" and sig.py in ns:
+                ns[sig.py] = wrap(ns[sig.py], sig.name)
+
+    def _left_behind(self) -> dict:
+        """Interrupts still defined, descriptors still connected, files still open."""
+        live = []
+        for n in sorted(self.ints):
+            rec = self.ints[n]
+            live.append({"intno": n, "trap": self.prog.traps.get(rec.trap, rec.trap),
+                         "period_s": rec.period_us / 1e6 if rec.period_us else None,
+                         "single": rec.single, "asleep": rec.asleep})
+        return {"live_interrupts": live,
+                "connected_corrections": [list(d.offset) for d in self.corrs if d.connected],
+                "open_files": [d.name for d in self.open_devs if d.f is not None]}
+
+    def data(self, name: str, module: Optional[str] = None):
         """Current value of module data ``name`` (after or during a run): float, bool, str,
-        nested lists for records/arrays."""
+        nested lists for records/arrays. LOCAL data are found by name when one module has
+        them, else name the module."""
         ns = getattr(self, "ns", None)
         if ns is None:
             raise RuntimeError("the program has not run")
-        key = "v_" + name.lower()
-        if key not in ns:
-            raise KeyError(f"no module data {name!r}")
-        return ns[key]
+        found = self.prog.data_names.get(name.lower(), [])
+        if module is not None:
+            found = [f for f in found if f[0].lower() == module.lower()]
+        glob = [f for f in found if f[1] == "v_" + name.lower()]
+        if glob:
+            found = glob
+        if not found:
+            raise KeyError(f"no module data {name!r}" + (f" in module {module}" if module else ""))
+        if len(found) > 1:
+            raise KeyError(f"module data {name!r} is LOCAL in modules {', '.join(m for m, _ in found)}:"
+                           f" name the module")
+        return ns[found[0][1]]
 
     def _reset(self):
         self.now = 0
@@ -265,6 +348,8 @@ class VirtualController:
         self.rot = [1.0, 0.0, 0.0, 0.0]
         self.motion = None          # (start, target, t0_us, t1_us)
         self.path_cleared = False   # ClearPath during a motion ends that motion instruction
+        self.motion_changed = False  # a trap stopped, started or cleared the current motion
+        self.move_stopped = False    # StopMove until StartMove: the path does not advance
         self.path_corr = False      # last/current motion uses \Corr
         self.corrs: list[CorrDescr] = []
         self.open_devs: list[IODev] = []
@@ -272,16 +357,27 @@ class VirtualController:
         self.memfiles: dict[str, list] = {}
         self.write_left = self.max_write_bytes
         self.sig_values: dict[str, float] = {}
+        # The clock stops at halt_us: the time limit, or the stop from outside before it.
+        if self.stop_us is not None and self.stop_us <= self.max_us:
+            self.halt_us, self.halt_reason = self.stop_us, "outside"
+        else:
+            self.halt_us, self.halt_reason = self.max_us, "max_time"
+        self.undoing = False
+        self.undo_run: list[str] = []
 
     def _line_of(self, exc) -> int:
+        return self._where(exc)[1]
+
+    def _where(self, exc) -> tuple:
+        """(RAPID file, line) of the innermost RAPID frame of the exception's traceback."""
         fname = self.prog.code.co_filename
         tb = getattr(exc, "__traceback__", None)
-        line = 0
+        where = (self.prog.filename, 0)
         while tb is not None:
             if tb.tb_frame.f_code.co_filename == fname:
-                line = self.prog.rapid_line(tb.tb_lineno)
+                where = (self.prog.rapid_file(tb.tb_lineno), self.prog.rapid_line(tb.tb_lineno))
             tb = tb.tb_next
-        return line
+        return where
 
     def _new_opaque(self, t):
         return {"iodev": IODev, "clock": Clock, "corrdescr": CorrDescr}[t]()
@@ -293,7 +389,7 @@ class VirtualController:
     # ================================================================ time and interrupts
     def _advance_to(self, t_end: int):
         heap = self.heap
-        limit = t_end if t_end <= self.max_us else self.max_us
+        limit = t_end if t_end <= self.halt_us else self.halt_us
         ns = self.ns
         while heap and heap[0][0] <= limit:
             due, _, n, gen = heapq.heappop(heap)
@@ -314,14 +410,33 @@ class VirtualController:
             self._run_trap(n)
             if self.queue:
                 self._drain()
-            if self.path_cleared and self.motion is not None:
+            if self.motion_changed:
                 return
-        if t_end > self.max_us:
-            self.now = self.max_us
-            raise StopProgram("max_time")
+        if t_end > self.halt_us:
+            self.now = self.halt_us
+            self._halt()
         if t_end > self.now:  # a wait of zero (WaitTime 0) does not reset the busy-loop guard
             self.now = t_end
             ns["_nstlim"] = ns["_nst"] + self.max_stmts
+
+    def _halt(self):
+        reason = self.halt_reason
+        # after the stop, UNDO handlers may still wait: only the time limit is left
+        self.halt_us, self.halt_reason = self.max_us, "max_time"
+        raise StopProgram(reason)
+
+    def _b_undo(self, handler, stop: StopProgram):
+        """Run one routine's UNDO handler while a stop from outside (or EXIT) unwinds it."""
+        if stop.reason == "outside" or (stop.reason == "exit" and self.undo_on_exit):
+            if not self.undoing:
+                # the program is stopped: no interrupt is delivered any more
+                self.undoing = True
+                self.heap = []
+                self.queue.clear()
+            code = getattr(handler, "__qualname__", "").split(".")[0]
+            sig = self._routine_of_py.get(code)
+            self.undo_run.append(sig.name if sig is not None else code)
+            handler()
 
     def _drain(self):
         while self.queue and self.enabled and not self.in_trap:
@@ -335,7 +450,7 @@ class VirtualController:
             raise FatalError("ERR_UNKINO", f"interrupt {n} fired with no connected trap")
         ns = self.ns
         name = self.prog.traps[rec.trap]
-        fn = ns["r_" + rec.trap]
+        fn = ns[rec.trap]
         h = self.hooks
         self.in_trap = True
         ns["_intno"] = float(n)
@@ -464,13 +579,29 @@ class VirtualController:
                 "v_mm_s": speed[0] if v is RT.ABSENT else v, "t_start_s": self.now / 1e6,
                 "t_end_s": (self.now + dur_us) / 1e6, "corr": self.path_corr,
             })
+        if dur_us < 0:
+            raise run_error("ERR_ARGVALERR", "negative time")
         self.motion = (start, target, self.now, self.now + dur_us)
         self.path_cleared = False
         try:
-            self._wait_us(dur_us)
-            if self.path_cleared:
-                # ClearPath in a trap: the motion ends where the tool is now
-                target = self.tcp_nominal()
+            while True:
+                # A trap's StopMove / StartMove / ClearPath ends the wait early (motion_changed)
+                self.motion_changed = False
+                if self.move_stopped:   # stands still until a trap's StartMove (or the time limit)
+                    self._advance_to(self.halt_us + 1)
+                else:
+                    self._advance_to(self.motion[3])
+                    if not self.motion_changed:
+                        break
+                if self.path_cleared:
+                    # ClearPath in a trap (clearpath_mode "ends_motion"): the motion
+                    # instruction ends where the tool is now
+                    target = self.tcp_nominal()
+                    break
+        except StopProgram:
+            # stopped mid-motion: the tool stays where it is
+            self.nominal = self.tcp_nominal()
+            raise
         finally:
             self.motion = None
             self.path_cleared = False
@@ -490,19 +621,34 @@ class VirtualController:
     def _b_waittime(self, t):
         self._wait_us(self._us(t, "WaitTime time"))
 
-    # StopMove / ClearPath / StartMove, as used in a trap to abandon the current motion.
-    # Modelled (unverified against a controller): StopMove and StartMove take no time;
-    # ClearPath during a motion ends that motion instruction at the current position and the
-    # program goes on with the next instruction; outside a motion it does nothing.
+    # StopMove / ClearPath / StartMove (DESIGN.md, "Motion"). StopMove: the robot stands (the
+    # clock runs, the path does not advance) until StartMove; both take no time. ClearPath
+    # (unverified, hence clearpath_mode): "ends_motion": the interrupted motion instruction ends
+    # where the tool stands and the program goes on with the next instruction; "resumes": the
+    # instruction keeps its target and the robot moves on toward it after StartMove.
     def _b_stopmove(self):
+        if self.move_stopped:
+            return
         self.move_stopped = True
+        m = self.motion
+        if m is not None:
+            # the rest of the path, from here, still takes what it had left
+            self.motion = (self.tcp_nominal_moving(), m[1], self.now, self.now + max(0, m[3] - self.now))
+            self.motion_changed = True
 
     def _b_startmove(self):
+        if not self.move_stopped:
+            return
         self.move_stopped = False
+        m = self.motion
+        if m is not None:
+            self.motion = (m[0], m[1], self.now, self.now + (m[3] - m[2]))
+            self.motion_changed = True
 
     def _b_clearpath(self):
-        if self.motion is not None:
+        if self.motion is not None and self.clearpath_mode == "ends_motion":
             self.path_cleared = True
+            self.motion_changed = True
 
     def _b_stop(self):
         raise StopProgram("stop")
@@ -519,8 +665,16 @@ class VirtualController:
         m = self.motion
         if m is None:
             return list(self.nominal)
-        start, target, t0, t1 = m
+        if self.move_stopped:
+            return list(m[0])
+        return self.tcp_nominal_moving()
+
+    def tcp_nominal_moving(self) -> list:
+        """Where the current motion has the TCP now if it is not stopped."""
+        start, target, t0, t1 = self.motion
         s = 1.0 if t1 <= t0 else (self.now - t0) / (t1 - t0)
+        if s > 1.0:   # a trap that waited past the motion's end: the tool is at the target
+            s = 1.0
         a0, a1, a2 = start
         b0, b1, b2 = target
         return [a0 + (b0 - a0) * s, a1 + (b1 - a1) * s, a2 + (b2 - a2) * s]
