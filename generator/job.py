@@ -81,7 +81,10 @@ def S(default=REQUIRED, choices=None, doc=""):
 SCHEMA: dict[str, dict[str, Field]] = {
     "job": {
         "name": S(doc="job name, used in the log header"),
-        "module": S(doc="RAPID module name"),
+        "module": S(None, doc=(
+            "deprecated, not used: the module is named after the job file (its stem, a RAPID identifier"
+            " within the target's length limit), so a module saved back from the controller diffs against"
+            " rapid_out/")),
         "description": S("", doc="free text, copied into the module header"),
         "target": S("irc5", choices=("irc5", "s4c"), doc="robot controller generation"),
         "kind": S("weld", choices=("weld", "steptest"), doc="weld: force controller; steptest: open-loop depth steps"),
@@ -216,6 +219,12 @@ SCHEMA["robot"] = {
                             why="the cell's speed above the plate; safety envelope S2"),
     "log_device": S(None, doc="file device; default HOME: on irc5, required on s4c"),
     "log_file": S(None, doc="log file name; default <job.name>.csv; at most 50 characters (envelope L1)"),
+    "entry": S(None, doc=(
+        "the module's entry routine, the one PROC the cell's main program calls (default FswWeld_<file stem>"
+        " for a weld, FswStep_<file stem> for a step test)")),
+    "standalone": Field(bool, None, doc=(
+        "true: the module also has a PROC main that calls the entry routine (a program on its own);"
+        " unset or false: no main, the module is loaded beside the cell's main program")),
 }
 
 # Open-loop plunge-depth step test (Fig. 3, Table 1): depth segments at constant v and spindle speed.
@@ -228,8 +237,11 @@ SCHEMA["steptest"] = {
 # Sections each job kind uses; any other section in the file is refused.
 KIND_SECTIONS = {
     "weld": ("job", "process", "model", "static", "filter", "design", "limits", "reference", "plant", "robot", "guards"),
-    "steptest": ("job", "process", "limits", "robot", "steptest", "model", "static", "plant"),
+    "steptest": ("job", "process", "limits", "robot", "steptest", "model", "static", "plant", "guards"),
 }
+# Keys of a section a job kind does not use (refused when given, left out of the resolved job).
+# The step test plunges open loop: its guards are the sensor range and the force maximum.
+KIND_UNUSED_KEYS = {"steptest": {("guards", "frozen_samples"), ("guards", "late_sample_s")}}
 # Defaults that differ by kind. A step test's [model], [static] and [plant] describe the simulated
 # process the module is run against in the interpreter (eq. 16, eq. 6; hypothesis "filtered"), with
 # the weld jobs' sensor noise (0.12 kN white + 0.04 kN spindle ripple, chosen for Fig. 7).
@@ -269,6 +281,24 @@ class Job:
     @property
     def stem(self) -> str:
         return self.path.stem
+
+    @property
+    def module_name(self) -> str:
+        """The RAPID module's name: the job file's stem (checked at load, _check_names)."""
+        return self.path.stem
+
+    @property
+    def entry_routine(self) -> str:
+        """The PROC the cell's main program calls: robot.entry, else FswWeld_/FswStep_ + the stem."""
+        given = self.sections["robot"]["entry"]
+        if given is not None:
+            return given
+        return ("FswStep_" if self.kind == "steptest" else "FswWeld_") + self.module_name
+
+    @property
+    def standalone(self) -> bool:
+        """The module has its own PROC main (robot.standalone = true)."""
+        return bool(self.sections["robot"]["standalone"])
 
     @property
     def kind(self) -> str:
@@ -438,12 +468,17 @@ def validate(raw: dict, path: Path | str = "<job>") -> Job:
         if section not in KIND_SECTIONS[kind]:
             continue
         given = raw.get(section, {})
+        unused = KIND_UNUSED_KEYS.get(kind, set())
         for key in given:
             if key not in fields:
                 raise JobError(path, f"{section}.{key}", "unknown key")
+            if (section, key) in unused:
+                raise JobError(path, f"{section}.{key}", f"not used by a job of kind {kind!r}")
         out = {}
         for key, spec in fields.items():
             where = f"{section}.{key}"
+            if (section, key) in unused:
+                continue
             if key in given:
                 out[key] = _check_value(path, where, spec, given[key])
             elif (section, key) in kind_defaults:
@@ -456,6 +491,7 @@ def validate(raw: dict, path: Path | str = "<job>") -> Job:
                 out[key] = spec.default
         sections[section] = out
     job = Job(path=path, sections=sections)
+    _check_names(job)
     _check_cross(job)
     job.source_hash = job.resolved_hash()
     return job
@@ -550,13 +586,33 @@ def _envelope(job: Job, check, *args) -> None:
         raise JobError(job.path, exc.key, str(exc)) from None
 
 
+def _check_names(job: Job) -> None:
+    """The module name (the file's stem) and the entry routine: RAPID identifiers for the target."""
+    from generator.rapid_format import RapidFormatError, check_identifier
+
+    target = job["job"]["target"]
+    checks = [("job file name", job.module_name, "the module is named after the job file")]
+    if job["robot"]["entry"] is not None:
+        checks.append(("robot.entry", job.entry_routine, ""))
+    else:
+        checks.append(("job file name", job.entry_routine, "the entry routine's default name; set robot.entry"))
+    for key, name, why in checks:
+        try:
+            check_identifier(name, target, key, declared=True)
+        except RapidFormatError as exc:
+            msg = str(exc).split(": ", 1)[1] if str(exc).startswith(key + ": ") else str(exc)
+            raise JobError(job.path, key, msg + (f" ({why})" if why else "")) from None
+    if job.entry_routine.lower() == "main" or job.entry_routine.lower() == job.module_name.lower():
+        raise JobError(job.path, "robot.entry", f"{job.entry_routine!r}: not main (the cell's) nor the module's name")
+
+
 def _check_guards(job: Job) -> None:
     g, path = job["guards"], job.path
     if not g["sensor_min_kN"] < g["force_abort_kN"] <= g["sensor_max_kN"]:
         raise JobError(path, "guards.force_abort_kN",
                        f"must lie in (guards.sensor_min_kN, guards.sensor_max_kN] = ({g['sensor_min_kN']:g}, {g['sensor_max_kN']:g}],"
                        f" got {g['force_abort_kN']:g}")
-    if g["late_sample_s"] >= job["model"]["T_s"]:
+    if job.kind == "weld" and g["late_sample_s"] >= job["model"]["T_s"]:
         raise JobError(path, "guards.late_sample_s", f"must be below the sample period model.T_s ({job['model']['T_s']:g} s)")
 
 
@@ -604,8 +660,7 @@ def _check_cross(job: Job) -> None:
         raise JobError(path, "limits.depth_min_mm", f"must be below limits.depth_max_mm ({lim['depth_max_mm']:g})")
     _check_robot(job)
     _envelope(job, env.check_cell)
-    if job.kind == "weld":
-        _check_guards(job)
+    _check_guards(job)
     if job.kind == "steptest":
         _check_steptest(job)
         d0 = steptest_initial_depth_mm(job)

@@ -284,7 +284,7 @@ def _common(job: Job, kind_title: str) -> dict:
     target = job["job"]["target"]
     if target not in TARGETS:  # pragma: no cover - the schema restricts it
         raise JobError(job.path, "job.target", f"unknown target {target!r}")
-    module = _ident(job, "job.module", job["job"]["module"], declared=True)
+    module = job.module_name  # checked at load (generator/job.py _check_names)
     name = _text(job, "job.name", job["job"]["name"])
     desc = _text(job, "job.description", job["job"]["description"])
     label = _text(job, "job file", job_label(job))
@@ -292,7 +292,8 @@ def _common(job: Job, kind_title: str) -> dict:
         "target": target,
         "target_header": TARGETS[target].header,
         "module": module,
-        "version": __version__,
+        "entry": job.entry_routine,
+        "standalone": job.standalone,
         "job_label": label,
         "job_hash": job.source_hash,
         "job_name": name,
@@ -414,6 +415,9 @@ def steptest_context(job: Job) -> dict:
          "depth rate limit per sample, mm"),
         ("F_SCALE", job["robot"]["force_scale_kN_per_V"], "force = F_SCALE * AInput + F_OFFSET"),
         ("F_OFFSET", job["robot"]["force_offset_kN"], "kN"),
+        ("SENSOR_MIN", job["guards"]["sensor_min_kN"], CONST_DOCS["SENSOR_MIN"]),
+        ("SENSOR_MAX", job["guards"]["sensor_max_kN"], CONST_DOCS["SENSOR_MAX"]),
+        ("F_ABORT", job["guards"]["force_abort_kN"], "guard: a higher force stops the test, kN"),
     ]
     ctx["consts"] = [(n, rapid_num(v), doc) for n, v, doc in consts]
     ctx["segments"] = [(rapid_num(lv), rapid_num(dur)) for lv, dur in zip(levels, durations)]
@@ -424,6 +428,11 @@ def steptest_context(job: Job) -> dict:
         "seconds": sum(durations),
     }
     _cell_common(job, ctx)
+    g = job["guards"]
+    ctx["guards"] = {"smin": rapid_num(g["sensor_min_kN"]), "smax": rapid_num(g["sensor_max_kN"]),
+                     "fmax": rapid_num(g["force_abort_kN"])}
+    ctx["y_loggable"] = rapid_num(Y_LOGGABLE_KN)
+    ctx["y_unreadable"] = rapid_num(Y_UNREADABLE_KN)
     exprs = {"k": "k", "t_s": "k * T_S", "F_raw_kN": "y", "d_cmd_mm": "d"}
     ctx["log_header"] = _header_lines(STEPTEST_COLUMNS)
     ctx["log_pieces"] = log_pieces([(c, exprs[c], LOG_DECIMALS[c]) for c in STEPTEST_COLUMNS])
@@ -468,7 +477,11 @@ def render(job: Job) -> str:
         declared = scan_identifiers(text, target)
     except DuplicateNameError as exc:
         if exc.name.lower() == ctx["module"].lower():
-            raise JobError(job.path, "job.module", f"{ctx['module']!r} is also a name inside the module") from None
+            raise JobError(job.path, "job file name", f"{ctx['module']!r} (the module's name) is also a name inside"
+                           " the module") from None
+        if exc.name.lower() == ctx["entry"].lower():
+            key = "robot.entry" if job["robot"]["entry"] is not None else "job file name"
+            raise JobError(job.path, key, f"{ctx['entry']!r} (the entry routine) is also a name inside the module") from None
         raise RenderError(f"{job_label(job)}: {exc}") from None
     except RapidFormatError as exc:
         raise RenderError(f"{job_label(job)}: {exc}") from None

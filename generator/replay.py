@@ -110,7 +110,7 @@ def read_weld_log(path):
 
 def provenance(log, job) -> dict:
     """{key: {"log": value or None, "job": value, "match": bool}} for the log's hash, module and job name."""
-    expected = {"hash": job.source_hash, "module": job["job"]["module"], "job": job["job"]["name"]}
+    expected = {"hash": job.source_hash, "module": job.module_name, "job": job["job"]["name"]}
     return {k: {"log": log.meta.get(k), "job": expected[k], "match": log.meta.get(k) == expected[k]}
             for k in PROVENANCE_KEYS}
 

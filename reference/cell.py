@@ -250,11 +250,13 @@ _WOBJDATA = '[FALSE, TRUE, "", [[0, 0, 0], [1, 0, 0, 0]], [[0, 0, 0], [1, 0, 0, 
 _PREDEFINED_CELL = {"tool0", "wobj0"}
 
 
-def cell_program(text: str, filename: str, target: str = "irc5", tool: str = "tool0", wobj: str = "wobj0"):
+def cell_program(text: str, filename: str, target: str = "irc5", tool: str = "tool0", wobj: str = "wobj0",
+                 entry: str | None = None):
     """Load a module on a cell that declares the tooldata ``tool`` and the wobjdata ``wobj``.
 
     The declarations are added on the module's MODULE line (so every line number stays the
-    module's own); tool0 and wobj0 are predefined and not declared again.
+    module's own); tool0 and wobj0 are predefined and not declared again. entry: the module's
+    entry routine, called by the cell's own minimal main program (for a module without main).
     """
     decls = []
     if tool.lower() not in _PREDEFINED_CELL:
@@ -268,4 +270,7 @@ def cell_program(text: str, filename: str, target: str = "irc5", tool: str = "to
                 lines[i] = line + " " + " ".join(decls)
                 break
         text = "\n".join(lines)
+    if entry is not None:  # the cell's main, after the module's last line
+        head, sep, tail = text.rpartition("ENDMODULE")
+        text = head + f"  PROC main()\n    {entry};\n  ENDPROC\n" + sep + tail
     return load_program(text, filename, target=target)

@@ -1,11 +1,16 @@
 """Golden modules: rapid_out/ is what the shipped jobs generate, and rapidchecker accepts every module.
 
+rapidchecker runs through tests/rapidcheck.py, which adds only `LOCAL` before PROC, FUNC and TRAP to its
+grammar (a RAPID form rapidchecker 0.1.5 lacks); its other rules apply as they are.
+
 ``pytest --update-golden`` rewrites rapid_out/ (the same as ``fswgen generate``).
 """
 
 import difflib
+import re
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -42,9 +47,12 @@ def test_no_orphan_modules():
     assert sorted(p.name for p in DEFAULT_OUT.glob("*.mod")) == sorted(f"{p.stem}.mod" for p in JOBS)
 
 
-def _rapidchecker(paths, cwd):
-    return subprocess.run([sys.executable, "-m", "rapidchecker", *map(str, paths)],
-                          capture_output=True, text=True, cwd=cwd)
+RAPIDCHECK = Path(__file__).resolve().parent / "rapidcheck.py"
+
+
+def _rapidchecker(paths, cwd, patched=True):
+    cmd = [str(RAPIDCHECK)] if patched else ["-m", "rapidchecker"]
+    return subprocess.run([sys.executable, *cmd, *map(str, paths)], capture_output=True, text=True, cwd=cwd)
 
 
 def test_rapidchecker_accepts_every_module(tmp_path):
@@ -55,10 +63,32 @@ def test_rapidchecker_accepts_every_module(tmp_path):
     assert "No RAPID format errors found" in r.stdout
 
 
+def test_module_name_is_file_name_and_only_the_entry_routine_is_global():
+    for path in JOBS:
+        job = load_job(path)
+        text = (DEFAULT_OUT / f"{path.stem}.mod").read_text()
+        assert re.search(rf"^MODULE {path.stem}$", text, re.M)
+        code = "\n".join(ln.split("!")[0] for ln in text.splitlines())
+        globals_ = re.findall(r"^  (?:PROC|FUNC \w+|TRAP|VAR \w+|CONST \w+|PERS \w+) (\w+)", code, re.M)
+        assert globals_ == [job.entry_routine], (path.stem, globals_)
+        assert len(re.findall(r"^  LOCAL (?:PROC|FUNC|TRAP) ", code, re.M)) >= 6
+        assert "PROC main()" not in code  # no shipped job is standalone
+
+
+def test_plain_rapidchecker_refuses_local_routines(tmp_path):
+    """The defect tests/rapidcheck.py patches: rapidchecker 0.1.5 refuses `LOCAL PROC` (valid RAPID).
+    When this fails, rapidchecker has learned it and the patch can go."""
+    r = _rapidchecker([DEFAULT_OUT / "fig7_constant.mod"], tmp_path, patched=False)
+    assert r.returncode == 1 and "LOCAL" in r.stdout, r.stdout
+
+
 @pytest.mark.parametrize("old,new", [
     ("    e := r_0 - f_hat - e1;", "   e := r_0 - f_hat - e1;"),  # indentation
     ("  ENDTRAP", "  endtrap"),  # keyword case
     ("    k := k + 1;", "    k := k + 1; "),  # trailing space
+    ("  LOCAL TRAP TrSample", " LOCAL TRAP TrSample"),  # a LOCAL routine's indentation
+    ("  LOCAL PROC Cleanup()", "  local PROC Cleanup()"),  # LOCAL's case
+    ("  LOCAL PROC Cleanup()", "  LOCAL LOCAL PROC Cleanup()"),
 ])
 def test_rapidchecker_gate_can_fail(tmp_path, old, new):
     text = (DEFAULT_OUT / "fig7_constant.mod").read_text()
