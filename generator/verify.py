@@ -125,6 +125,19 @@ def job_of_module(path: Path, text: str) -> Path:
     return p if p.is_absolute() else REPO_ROOT / p
 
 
+_GLOBAL_PROC = re.compile(r"^[ \t]*PROC[ \t]+([A-Za-z]\w*)[ \t]*\([ \t]*\)", re.M)
+
+
+def module_entry_routine(text: str) -> str | None:
+    """main when the module has it, else its one global PROC without parameters (every other
+    routine of a generated module is LOCAL); None when there is no such routine or several."""
+    code = "\n".join(line.split("!")[0] for line in text.splitlines())
+    names = _GLOBAL_PROC.findall(code)
+    if any(n.lower() == "main" for n in names):
+        return "main"
+    return names[0] if len(names) == 1 else None
+
+
 def load_tolerances() -> dict[str, dict[str, float]]:
     return tomllib.loads(TOLERANCES_FILE.read_text(encoding="utf-8"))
 
@@ -143,11 +156,17 @@ def verify_module(path: Path, job_path: Path | None = None, seed: int | None = N
     target = job["job"]["target"]
     try:
         # the cell declares the job's own tool and work object
+        # a module without main runs in a cell whose minimal main calls the module's entry routine
+        entry = module_entry_routine(text)
+        if entry is None:
+            raise VerifyInputError(f"{_display(path)}: neither PROC main nor one global PROC (the entry routine)")
         program = cell_program(text, _display(path), target, job["robot"]["tool"], job["robot"]["wobj"],
-                               entry=None if job.standalone else job.entry_routine)
+                               entry=None if entry.lower() == "main" else entry)
     except RapidError as exc:
         raise VerifyInputError(str(exc)) from None
     report = Report(module=_display(path), job=job.display_path, kind=job.kind)
+    if entry.lower() != "main" and entry != job.entry_routine:
+        report.notes.append(f"the module's entry routine {entry} is not the job's {job.entry_routine}")
     if f"# hash={job.source_hash}" not in text:
         report.notes.append(f"module was not generated from this version of {job.display_path} (hash {job.source_hash})")
     if job.kind == "weld":
@@ -225,6 +244,8 @@ def _verify_weld(program, job: Job, report: Report, seed) -> None:
     _verify_other_corr_reading(program, job, report, seed, n)
     # stage 6: a robot whose trap takes a little longer than T: the late samples are counted
     _verify_late_samples(program, job, report, seed, n, closed)
+    # stage 7: the program stopped from outside mid-traverse: UNDO leaves nothing behind
+    _verify_stop_from_outside(program, job, report, seed, closed, _expected_rows(ref32, LOG_COLUMNS), LOG_COLUMNS)
 
 
 def _compare_weld_run(report, stage_name, job, run, ref, offsets, slack_mm: float = 0.0):
@@ -307,6 +328,49 @@ def _verify_late_samples(program, job: Job, report: Report, seed, n: int, nomina
     for k, (a, b) in enumerate(zip(run.offsets_mm, offsets)):
         if a != b:
             stage.add(Mismatch(stage.name, k, "CorrWrite", repr(a), repr(b)))
+
+
+def _verify_stop_from_outside(program, job: Job, report: Report, seed, nominal, expected_rows, columns) -> None:
+    """The program stopped halfway along the traverse, as an operator stops it and moves the program
+    pointer to main: the entry routine's UNDO handler runs, and no interrupt is left, no path
+    correction connected, no file open; every sample logged until then is the reference's."""
+    stage = StageResult("stop mid-traverse (UNDO)")
+    report.stages.append(stage)
+    if len(nominal.moves) < 3:
+        stage.add(Mismatch(stage.name, None, "motion", f"{len(nominal.moves)} motions", "a traverse to stop"))
+        return
+    traverse = nominal.moves[2]
+    stop_s = 0.5 * (traverse["t_start_s"] + traverse["t_end_s"])
+    run = run_cell(program, config.wiring(job), config.plant(job, seed=seed), devices=config.file_devices(job),
+                   stop_at_s=stop_s)
+    res = run.result
+
+    def bad(signal, got, want):
+        stage.add(Mismatch(stage.name, None, signal, got, want))
+
+    if not res.stopped_from_outside:
+        bad("stop", f"run ended ({res.stop_reason})", f"stopped from outside at {stop_s:.6g} s")
+    entry = job.entry_routine
+    if entry.lower() not in [r.lower() for r in res.undo_handlers_run]:
+        bad("UNDO", f"UNDO handlers run: {res.undo_handlers_run}", f"{entry}'s")
+    if res.live_interrupts:
+        bad("interrupt", f"{len(res.live_interrupts)} left: {res.live_interrupts}", "none (IDelete)")
+    if res.connected_corrections:
+        bad("path correction", f"still connected: {res.connected_corrections}", "disconnected (CorrDiscon)")
+    if res.open_files:
+        bad("log file", f"still open: {res.open_files}", "closed")
+    text = run.file_text(_log_file(job))
+    log = parse_log(text, _log_file(job)) if text is not None else None
+    if log is None or len(log) == 0:
+        bad("log", "no samples", "the samples until the stop")
+        return
+    stage.samples = len(log)
+    if not len(log) < len(expected_rows):
+        bad("samples", str(len(log)), f"fewer than {len(expected_rows)} (stopped halfway)")
+    for k, (got, want) in enumerate(zip(log.text_rows, expected_rows)):
+        for c, a, b in zip(columns, got, want):
+            if a != b:
+                stage.add(Mismatch(stage.name, k, c, a, b))
 
 
 def guard_scenarios(job: Job) -> list[tuple[str, dict, int]]:
@@ -583,6 +647,7 @@ def _verify_steptest(program, job: Job, report: Report, seed) -> None:
     _check_envelope(report.stages[-1], job, closed, log)
     report.overruns = closed.result.overruns
     _check_nominal_fitness(report, job, closed, [])
+    _verify_stop_from_outside(program, job, report, seed, closed, rows, STEPTEST_COLUMNS)
     # the robot whose CorrWrite reading is not the job's: stopped by the CorrRead check
     other = "incremental" if r["corr_mode"] == "absolute" else "absolute"
     rows, offsets, _, fault = reference(config.plant(job, seed=seed), other)

@@ -179,12 +179,14 @@ def run_cell(
     files_dir: Path | None = None,
     tpwrite=None,
     corr_reading: str | None = None,
+    entry: str | None = None,
     **vc_settings,
 ) -> CellRun:
-    """Run ``main`` of a loaded program with the plant behind the sensor and the correction.
+    """Run a loaded program with the plant behind the sensor and the correction.
 
     corr_reading: how the robot's CorrWrite acts, "absolute" or "incremental" (default: as the
-    job declares it, wiring.corr_mode).
+    job declares it, wiring.corr_mode). entry: the routine to start (default
+    :func:`default_entry`: main, else the module's entry routine).
     """
     run = CellRun(result=None)  # type: ignore[arg-type]
     corr_reading = wiring.corr_mode if corr_reading is None else corr_reading
@@ -239,8 +241,19 @@ def run_cell(
     )
     vc_settings["corr_mode"] = corr_reading
     vc = VirtualController(program, files_dir=files_dir, signals={wiring.force_signal: "ai"}, hooks=hooks, **vc_settings)
-    run.result = vc.run()
+    run.result = vc.run(default_entry(program) if entry is None else entry)
     return run
+
+
+def default_entry(program) -> str:
+    """What a run starts: ``main`` when the program has one, else the module's one global PROC
+    without parameters (a generated module's entry routine, every other routine being LOCAL)."""
+    if "main" in program.routines:
+        return "main"
+    modules = getattr(program, "modules", None) or [program.module]
+    found = [r.name for m in modules for r in m.routines
+             if r.kind == "PROC" and (r.scope or "").upper() != "LOCAL" and not r.params]
+    return found[0] if len(found) == 1 else "main"  # none or several: the controller names the problem
 
 
 #: the cell's declaration of a job's own tool and work object: a TCP on the flange axis and the

@@ -174,14 +174,14 @@ def test_log_header_columns_decimals_and_string_lengths():
     assert f'Write log_io, "{",".join(LOG_COLUMNS)}";' in fig7
     assert LOG_COLUMNS == ("k", "t_s", "F_raw_kN", "F_hat_kN", "r_kN", "e1_kN", "e_kN", "u", "d_cmd_mm", "limited",
                            "fault", "overruns")
-    logged = re.findall(r"NumToStr\(([^,]+), (\d)\)", fig7.split("  TRAP TrSample")[1])
+    logged = re.findall(r"NumToStr\(([^,]+), (\d)\)", fig7.split("  LOCAL PROC LogSample()")[1].split("ENDPROC")[0])
     assert logged == [("k", "0"), ("k * T_S", "2"), ("y", "6"), ("f_hat", "6"), ("r_0", "6"), ("e1", "6"),
                       ("e", "6"), ("u", "4"), ("d", "6"), ("limited", "0"), ("fault", "0"), ("overruns", "0")]
-    # three Write pieces per sample line (each within 80 characters), in the TRAP and in FaultStop
-    assert fig7.count("\\NoNewLine;") == 4
+    # three Write pieces per sample line (each within 80 characters), once: in LogSample
+    assert fig7.count("\\NoNewLine;") == 2
     st = (DEFAULT_OUT / "steptest_run1.mod").read_text()
     assert 'Write log_io, "k,t_s,F_raw_kN,d_cmd_mm";' in st
-    assert re.findall(r"NumToStr\(([^,]+), (\d)\)", st.split("  TRAP TrSample")[1]) == [
+    assert re.findall(r"NumToStr\(([^,]+), (\d)\)", st.split("  LOCAL PROC LogSample()")[1].split("ENDPROC")[0]) == [
         ("k", "0"), ("k * T_S", "2"), ("y", "6"), ("d", "6")]
 
 
@@ -403,7 +403,7 @@ def test_cli_generate_check_and_atomicity(tmp_path, capsys):
     assert main(["generate", "--check", "--out", str(out)]) == 1
     diff = capsys.readouterr().out
     assert "fig8_steps.mod (committed)" in diff and "fig8_steps.mod (regenerated)" in diff
-    assert "-  CONST num KF_R := 0.0153;" in diff and "+  CONST num KF_R := 0.0152;" in diff
+    assert "-  LOCAL CONST num KF_R := 0.0153;" in diff and "+  LOCAL CONST num KF_R := 0.0152;" in diff
     # an orphan module is stale for the default job list
     mod.unlink()
     (out / "old_job.mod").write_text("MODULE Old\nENDMODULE\n")
