@@ -241,7 +241,31 @@ def _robot(job: Job, target: str) -> dict:
         "offs_exit": _offs_args(rob["corr_axis"], "-CORR_SIGN * d_prev"),
         "offs_retract": _offs_args(rob["corr_axis"], "-CORR_SIGN * (APPROACH_MM + d_prev)"),
         "log_required": "TRUE" if rob["log_required"] else "FALSE",
+        **_traverse_segments(job),
     }
+
+
+#: the longest a traverse segment lasts, s. Whether ClearPath in the guard's TRAP ends the interrupted
+#: MoveL or lets it resume toward its target after StartMove is not documented (docs/robot.md); the
+#: entry routine tests the fault between segments, so under either reading the tool leaves the weld
+#: path within one segment of the fault.
+TRAVERSE_SEGMENT_S = 1.0
+
+
+def _traverse_segments(job: Job) -> dict:
+    """The traverse as TRAV_N equal segments of at most TRAVERSE_SEGMENT_S: the step per segment
+    along each axis (the last segment ends on P_END itself)."""
+    import math
+
+    rob = job["robot"]
+    start, end = rob["start_mm"], rob["end_mm"]
+    seconds = math.dist(start, end) / job["process"]["v_mm_s"]
+    n = max(1, math.ceil(seconds / TRAVERSE_SEGMENT_S - 1e-9))
+    steps = [(e - s) / n for s, e in zip(start, end)]
+    axis = rob["corr_axis"]
+    args = ", ".join(f"trav_seg * TRAV_D{a.upper()}" + (" + CORR_SIGN * D0" if a == axis else "") for a in "xyz")
+    return {"trav_n": n, "trav_steps": [(f"TRAV_D{a.upper()}", rapid_num(st)) for a, st in zip("xyz", steps)],
+            "offs_segment": args}
 
 
 def _cell_common(job: Job, ctx: dict) -> None:

@@ -26,7 +26,7 @@ from generator import config
 from generator.job import Job, JobError, load_job, steptest_initial_depth_mm
 from generator.logs import LogError, parse_log
 from generator.render import (
-    CORR_TOL_MM, LOG_DECIMALS, REPO_ROOT, STEPTEST_COLUMNS, plunge_speed_mm_s, steptest_schedule,
+    CORR_TOL_MM, LOG_DECIMALS, REPO_ROOT, STEPTEST_COLUMNS, TRAVERSE_SEGMENT_S, plunge_speed_mm_s, steptest_schedule,
 )
 from generator import envelope as safety_envelope
 from reference.cell import AXES, Actuator, FaultySensor, RecordedForce, cell_program, run_cell
@@ -248,14 +248,15 @@ def _verify_weld(program, job: Job, report: Report, seed) -> None:
     _verify_stop_from_outside(program, job, report, seed, closed, _expected_rows(ref32, LOG_COLUMNS), LOG_COLUMNS)
 
 
-def _compare_weld_run(report, stage_name, job, run, ref, offsets, slack_mm: float = 0.0):
+def _compare_weld_run(report, stage_name, job, run, ref, offsets, slack_mm: float = 0.0,
+                      clearpath_mode: str = "ends_motion"):
     """Log, corrections, pendant and motions of a weld run against the float32 reference;
     then the run's trace against the safety envelope."""
     fault = ref[-1].fault if ref else FAULT_NONE
     if fault == FAULT_NONE:
         motion, pendant = _motion_problems(job, run), []
     else:
-        motion, pendant = _fault_motion_problems(job, run), fault_pendant_lines(fault, ref[-1].k)
+        motion, pendant = _fault_motion_problems(job, run, clearpath_mode), fault_pendant_lines(fault, ref[-1].k)
     if run.result.tp_lines != pendant:
         motion = motion + [f"teach pendant {run.result.tp_lines}, expected {pendant}"]
     log = _compare_run(report, stage_name, job, run, _expected_rows(ref, LOG_COLUMNS), offsets,
@@ -402,6 +403,10 @@ def guard_scenarios(job: Job) -> list[tuple[str, dict, int]]:
     return out
 
 
+#: the readings of ClearPath in a TRAP the virtual controller implements (reference/rapid/DESIGN.md)
+CLEARPATH_MODES = ("ends_motion", "resumes")
+
+
 def _verify_guards(program, job: Job, report: Report, seed, n: int) -> None:
     from dataclasses import replace
 
@@ -419,26 +424,37 @@ def _verify_guards(program, job: Job, report: Report, seed, n: int) -> None:
         # the plant's own faults are finite readings: a NaN is put in front of its sensor
         return plant if bad is None else FaultySensor(plant, round(bad[0] / _T(job)), bad[1])
 
-    for name, opts, code in guard_scenarios(job):
-        ref, offsets, _ = _reference_weld(job, n, "float32", seed, plant=faulty_plant(opts))
-        run = run_cell(program, wiring, faulty_plant(opts), devices=config.file_devices(job))
-        stage = len(report.stages)
-        _compare_weld_run(report, f"guard: {name}", job, run, ref, offsets)
-        last = ref[-1].fault if ref else FAULT_NONE
-        if last != code:
-            report.stages[stage].add(Mismatch(f"guard: {name}", None, "fault",
-                                              f"reference model ends with fault {last}", f"fault {code}"))
+    # under both readings of ClearPath (docs/robot.md): it ends the interrupted MoveL, or the MoveL
+    # resumes toward its target after StartMove (then the fault ends the traverse at its segment's end)
+    for mode in CLEARPATH_MODES:
+        for name, opts, code in guard_scenarios(job):
+            if mode != "ends_motion" and code == FAULT_NONE:
+                continue
+            stage_name = f"guard: {name}" + ("" if mode == "ends_motion" else f" (ClearPath {mode})")
+            ref, offsets, _ = _reference_weld(job, n, "float32", seed, plant=faulty_plant(opts))
+            run = run_cell(program, wiring, faulty_plant(opts), devices=config.file_devices(job), clearpath_mode=mode)
+            stage = len(report.stages)
+            _compare_weld_run(report, stage_name, job, run, ref, offsets, clearpath_mode=mode)
+            last = ref[-1].fault if ref else FAULT_NONE
+            if last != code:
+                report.stages[stage].add(Mismatch(stage_name, None, "fault",
+                                                  f"reference model ends with fault {last}", f"fault {code}"))
 
 
-def _fault_motion_problems(job: Job, run) -> list[str]:
-    """After a guard: the traverse ends at the fault sample and the tool goes straight up."""
+def _fault_motion_problems(job: Job, run, clearpath_mode: str = "ends_motion") -> list[str]:
+    """After a guard: the traverse ends at the fault sample (ClearPath ends the interrupted MoveL)
+    or at the end of that traverse segment at the latest (the MoveL resumes after StartMove), and
+    the tool goes straight up."""
     moves, out = run.moves, []
     if len(moves) != 5:
         return [f"{len(moves)} motions after a guard fault, expected approach, plunge, traverse, exit, retract"]
     exit_, retr = moves[3], moves[4]
     # the retract starts when the traverse really ended (a motion record holds its planned end)
-    if run.trap_start_s and abs(exit_["t_start_s"] - run.trap_start_s[-1]) > 1e-6:
-        out.append(f"traverse ended at {exit_['t_start_s']:.6g} s, the guard tripped at {run.trap_start_s[-1]:.6g} s")
+    late_s = exit_["t_start_s"] - run.trap_start_s[-1] if run.trap_start_s else 0.0
+    within_s = 1e-6 if clearpath_mode == "ends_motion" else moves[2]["segment_s"] + 1e-6
+    if run.trap_start_s and not -1e-6 <= late_s <= within_s:
+        out.append(f"traverse ended at {exit_['t_start_s']:.6g} s, the guard tripped at {run.trap_start_s[-1]:.6g} s"
+                   f" (ClearPath {clearpath_mode})")
     env = envelope(job)
     height = env.plate_mm - env.sign * job["robot"]["approach_height_mm"]
     if abs(retr["target_mm"][env.axis] - height) > 1e-3:
@@ -632,9 +648,9 @@ def _verify_steptest(program, job: Job, report: Report, seed) -> None:
             d_prev = d
         return rows, act.writes_mm, forces, fault
 
-    def compare_stopped(stage_name, run, rows, offsets, fault, slack_mm=0.0):
+    def compare_stopped(stage_name, run, rows, offsets, fault, slack_mm=0.0, clearpath_mode="ends_motion"):
         log = _compare_run(report, stage_name, job, run, rows, offsets, STEPTEST_COLUMNS,
-                           motion=_fault_motion_problems(job, run) if fault else None,
+                           motion=_fault_motion_problems(job, run, clearpath_mode) if fault else None,
                            pendant=fault_pendant_lines(*fault) if fault else [])
         _check_envelope(report.stages[-1], job, run, log, slack_mm=slack_mm)
 
@@ -656,16 +672,21 @@ def _verify_steptest(program, job: Job, report: Report, seed) -> None:
     compare_stopped(f"guard: CorrWrite {other} (not the job's reading), nominal plant", run, rows, offsets, fault,
                     slack_mm=CORR_TOL_MM)
     # the guards, each tripped (or just not tripped) by a faulty sensor from t = 2 s
-    for name, (reading_kN, code) in steptest_guard_cases(job).items():
-        def plant():
-            return FaultySensor(config.plant(job, seed=seed), round(2.0 / _T(job)), reading_kN)
-        rows, offsets, _, fault = reference(plant())
-        run = run_cell(program, wiring, plant(), devices=config.file_devices(job))
-        compare_stopped(f"guard: {name}", run, rows, offsets, fault)
-        got = FAULT_NONE if fault is None else fault[0]
-        if got != code:
-            report.stages[-1].add(Mismatch(f"guard: {name}", None, "fault",
-                                           f"reference model ends with fault {got}", f"fault {code}"))
+    for mode in CLEARPATH_MODES:
+        for name, (reading_kN, code) in steptest_guard_cases(job).items():
+            if mode != "ends_motion" and code == FAULT_NONE:
+                continue
+            stage_name = f"guard: {name}" + ("" if mode == "ends_motion" else f" (ClearPath {mode})")
+
+            def plant():
+                return FaultySensor(config.plant(job, seed=seed), round(2.0 / _T(job)), reading_kN)
+            rows, offsets, _, fault = reference(plant())
+            run = run_cell(program, wiring, plant(), devices=config.file_devices(job), clearpath_mode=mode)
+            compare_stopped(stage_name, run, rows, offsets, fault, clearpath_mode=mode)
+            got = FAULT_NONE if fault is None else fault[0]
+            if got != code:
+                report.stages[-1].add(Mismatch(stage_name, None, "fault",
+                                               f"reference model ends with fault {got}", f"fault {code}"))
 
 
 def steptest_guard_cases(job: Job) -> dict[str, tuple[float, int]]:
@@ -783,6 +804,15 @@ def _motion_problems(job: Job, run) -> list[str]:
             out.append(f"{want['name']} {'with' if got['corr'] else 'without'} \\Corr")
         if [f32(q) for q in got["orient"]] != quat:
             out.append(f"{want['name']} orientation {got['orient']}, job says {job['robot']['orient_quat']}")
+    trav, (p0, p1) = moves[2], (plan[1]["target_mm"], plan[2]["target_mm"])
+    for q in trav["segments"]:  # every segment's end on the straight weld path at D0
+        along = sum((b - a) * (c - a) for a, b, c in zip(p0, p1, q)) / max(math.dist(p0, p1) ** 2, 1e-12)
+        off = math.dist(q, [a + along * (b - a) for a, b in zip(p0, p1)])
+        if off > 1e-3 or not -1e-6 <= along <= 1 + 1e-6:
+            out.append(f"traverse segment to {_xyz(q)} mm, not on the weld path from {_xyz(p0)} to {_xyz(p1)}")
+            break
+    if trav["segment_s"] > TRAVERSE_SEGMENT_S + 1e-6:
+        out.append(f"traverse segment of {trav['segment_s']:.6g} s, longer than {TRAVERSE_SEGMENT_S:g} s")
     dwell = moves[2]["t_start_s"] - moves[1]["t_end_s"]
     if abs(dwell - job["robot"]["dwell_s"]) > 1e-5:
         out.append(f"dwell {dwell:.6g} s, job says {job['robot']['dwell_s']:g} s")

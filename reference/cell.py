@@ -164,12 +164,28 @@ class CellRun:
     depths_mm: list[float] = field(default_factory=list)  # depth the plant received in each sample
     forces_kN: list[float] = field(default_factory=list)  # force the sensor showed in each sample
     trap_start_s: list[float] = field(default_factory=list)
-    moves: list[dict] = field(default_factory=list)
+    motions: list[dict] = field(default_factory=list)  # every motion instruction, as the controller ran it
     tcp_at_sample_mm: list[list[float]] = field(default_factory=list)
     depth_at_sample_end_mm: list[float] = field(default_factory=list)  # the tool's depth after each sample
 
     def file_text(self, name: str) -> str | None:
         return self.result.files.get(name)
+
+    @property
+    def moves(self) -> list[dict]:
+        """The motions with each traverse as one: consecutive corrected motions (\\Corr) at one speed
+        are the segments of one traverse (``segments``: their targets, ``segment_s``: the longest's
+        duration)."""
+        out: list[dict] = []
+        for m in self.motions:
+            last = out[-1] if out else None
+            if last is not None and m["corr"] and last["corr"] and m["v_mm_s"] == last["v_mm_s"]:
+                last["segments"].append(list(m["target_mm"]))
+                last["segment_s"] = max(last["segment_s"], m["t_end_s"] - m["t_start_s"])
+                last.update(target_mm=list(m["target_mm"]), orient=list(m["orient"]), t_end_s=m["t_end_s"])
+            else:
+                out.append(dict(m, segments=[list(m["target_mm"])], segment_s=m["t_end_s"] - m["t_start_s"]))
+        return out
 
 
 def run_cell(
@@ -237,7 +253,7 @@ def run_cell(
 
     hooks = Hooks(
         analog_input=analog_input, corr_write=corr_write, on_trap_start=on_trap_start,
-        on_trap_end=on_trap_end, on_move=run.moves.append, tpwrite=tpwrite,
+        on_trap_end=on_trap_end, on_move=run.motions.append, tpwrite=tpwrite,
     )
     vc_settings["corr_mode"] = corr_reading
     vc = VirtualController(program, files_dir=files_dir, signals={wiring.force_signal: "ai"}, hooks=hooks, **vc_settings)
@@ -265,25 +281,36 @@ _PREDEFINED_CELL = {"tool0", "wobj0"}
 
 def cell_program(text: str, filename: str, target: str = "irc5", tool: str = "tool0", wobj: str = "wobj0",
                  entry: str | None = None):
-    """Load a module on a cell that declares the tooldata ``tool`` and the wobjdata ``wobj``.
+    """Load a module into a cell's task: beside it a system module declaring the tooldata ``tool``
+    and the wobjdata ``wobj`` (tool0 and wobj0 are predefined), and, for a module without main, the
+    cell's minimal main program that calls its entry routine ``entry``."""
+    return load_cell([(text, filename)], target, tool=tool, wobj=wobj,
+                     main_calls=[entry] if entry is not None else None)
 
-    The declarations are added on the module's MODULE line (so every line number stays the
-    module's own); tool0 and wobj0 are predefined and not declared again. entry: the module's
-    entry routine, called by the cell's own minimal main program (for a module without main).
-    """
-    decls = []
-    if tool.lower() not in _PREDEFINED_CELL:
-        decls.append(f"PERS tooldata {tool} := {_TOOLDATA};")
-    if wobj.lower() not in _PREDEFINED_CELL:
-        decls.append(f"PERS wobjdata {wobj} := {_WOBJDATA};")
-    if decls:
-        lines = text.split("\n")
-        for i, line in enumerate(lines):
-            if line.lstrip().upper().startswith("MODULE "):
-                lines[i] = line + " " + " ".join(decls)
-                break
-        text = "\n".join(lines)
-    if entry is not None:  # the cell's main, after the module's last line
-        head, sep, tail = text.rpartition("ENDMODULE")
-        text = head + f"  PROC main()\n    {entry};\n  ENDPROC\n" + sep + tail
-    return load_program(text, filename, target=target)
+
+def cell_system_module(tools=("tool0",), wobjs=("wobj0",), name: str = "FswCell") -> str:
+    """The cell's system module: the tooldata and wobjdata the modules name (a TCP on the flange
+    axis, the work object at the world frame: the plate's coordinates are the work object's)."""
+    lines = [f"MODULE {name}(SYSMODULE)"]
+    lines += [f"  PERS tooldata {t} := {_TOOLDATA};" for t in dict.fromkeys(tools) if t.lower() not in _PREDEFINED_CELL]
+    lines += [f"  PERS wobjdata {w} := {_WOBJDATA};" for w in dict.fromkeys(wobjs) if w.lower() not in _PREDEFINED_CELL]
+    return "\n".join(lines + ["ENDMODULE", ""])
+
+
+def cell_main_module(calls, name: str = "FswCellMain") -> str:
+    """The cell's main program: a main that calls the given entry routines in turn."""
+    body = "".join(f"    {c};\n" for c in calls)
+    return f"MODULE {name}\n  PROC main()\n{body}  ENDPROC\nENDMODULE\n"
+
+
+def load_cell(modules, target: str = "irc5", tool="tool0", wobj="wobj0", main_calls=None, tools=(), wobjs=()):
+    """One task: the cell's system module (tools and work objects), the (text, filename) modules,
+    and a generated main calling ``main_calls`` (None: one of the modules has main)."""
+    task = []
+    sys_text = cell_system_module((tool, *tools), (wobj, *wobjs))
+    if "PERS" in sys_text:
+        task.append((sys_text, "FswCell.sys"))
+    task += list(modules)
+    if main_calls is not None:
+        task.append((cell_main_module(main_calls), "FswCellMain.mod"))
+    return load_program(task, target=target)

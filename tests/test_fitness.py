@@ -58,8 +58,8 @@ def test_an_overrun_in_the_nominal_run_fails(tmp_path):
     # computation with 2500 idle loop passes in the trap (2500 * 50 us > T = 0.1 s): every log
     # line is still the reference's, but the trap cannot keep its period
     text = FIG7_MOD.read_text()
-    slow = text.replace("  TRAP TrSample\n    VAR num j;\n",
-                        "  TRAP TrSample\n    VAR num j;\n    FOR i FROM 1 TO 2500 DO\n      j := i;\n    ENDFOR\n", 1)
+    slow = text.replace("  LOCAL TRAP TrSample\n    VAR num j;\n",
+                        "  LOCAL TRAP TrSample\n    VAR num j;\n    FOR i FROM 1 TO 2500 DO\n      j := i;\n    ENDFOR\n", 1)
     assert slow != text
     mod = tmp_path / "fig7_slow.mod"
     mod.write_text(slow)
@@ -91,10 +91,12 @@ def test_cell_declares_the_job_tool_and_keeps_line_numbers():
 
 
 def test_job_file_name_with_a_space_is_the_job_verify_uses(tmp_path):
-    # finding: a job file name with a space made verify pick the shipped job
+    # finding: a job file name with a space made verify pick the shipped job (the file's own name is
+    # the module's now, a RAPID identifier: the space is in its folder's name)
     raw = _fig7()
     raw["reference"] = {"kind": "constant", "level_kN": 3.6}
-    job_path = _job_file(tmp_path, raw, "fig7_constant copy.toml")
+    (tmp_path / "fig7 copies").mkdir()
+    job_path = _job_file(tmp_path, raw, "fig7 copies/fig7_constant.toml")
     mod = _module(tmp_path, job_path)
     assert "from " + job_path.as_posix() in mod.read_text()
     assert V.job_of_module(mod, mod.read_text()) == job_path
