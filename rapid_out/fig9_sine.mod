@@ -78,6 +78,11 @@ MODULE fig9_sine
   LOCAL CONST speeddata V_WELD := [2.18, 500, 5000, 1000];
   LOCAL CONST speeddata V_RETRACT := [5, 500, 5000, 1000];
   LOCAL CONST num APPROACH_MM := 5;
+  ! The traverse in TRAV_N segments of at most 1 s, the step of each from P_START, mm
+  LOCAL CONST num TRAV_N := 92;
+  LOCAL CONST num TRAV_DX := 2.173913;
+  LOCAL CONST num TRAV_DY := 0;
+  LOCAL CONST num TRAV_DZ := 0;
   LOCAL CONST num DWELL_S := 3;
   LOCAL CONST num CORR_SIGN := -1;
   LOCAL CONST string LOG_DEVICE := "HOME:";
@@ -126,6 +131,7 @@ MODULE fig9_sine
   LOCAL VAR bool log_ok;  ! the log file is open
   LOCAL VAR clock clk_weld;  ! time since the first ITimer, for late samples
   LOCAL VAR bool in_plate;  ! from the plunge until out of the plate
+  LOCAL VAR num trav_seg;  ! traverse segments started
   LOCAL VAR robtarget p_here;
 
   ! Entry routine, the one the cell's main program calls: log, approach, plunge,
@@ -154,9 +160,18 @@ MODULE fig9_sine
     ClkReset clk_weld;
     ClkStart clk_weld;
     ITimer T_S, ir_sample;
-    ! Traverse at v along the nominal depth D0; the TRAP corrects the depth
-    ! (a guard in the TRAP ends this motion early with ClearPath)
-    MoveL Offs(P_END, 0, 0, CORR_SIGN * D0), V_WELD, fine, tool0 \WObj:=wobj0 \Corr;
+    ! Traverse at v along the nominal depth D0, in segments; the TRAP corrects the depth.
+    ! A guard in the TRAP ends the motion with ClearPath; should the interrupted MoveL
+    ! resume after StartMove instead, the fault ends the traverse at this segment's end
+    trav_seg := 0;
+    WHILE fault = 0 AND trav_seg < TRAV_N DO
+      trav_seg := trav_seg + 1;
+      IF trav_seg < TRAV_N THEN
+        MoveL Offs(P_START, trav_seg * TRAV_DX, trav_seg * TRAV_DY, trav_seg * TRAV_DZ + CORR_SIGN * D0), V_WELD, z1, tool0 \WObj:=wobj0 \Corr;
+      ELSE
+        MoveL Offs(P_END, 0, 0, CORR_SIGN * D0), V_WELD, fine, tool0 \WObj:=wobj0 \Corr;
+      ENDIF
+    ENDWHILE
     IDelete ir_sample;
     Retract;
     Cleanup;
