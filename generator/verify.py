@@ -29,7 +29,9 @@ from generator.render import (
     CORR_TOL_MM, LOG_DECIMALS, REPO_ROOT, STEPTEST_COLUMNS, TRAVERSE_SEGMENT_S, plunge_speed_mm_s, steptest_schedule,
 )
 from generator import envelope as safety_envelope
-from reference.cell import AXES, Actuator, FaultySensor, RecordedForce, cell_program, run_cell
+from reference.cell import (
+    AXES, Actuator, FaultySensor, RecordedForce, cell_program, load_cell, run_cell, run_cell_task,
+)
 from reference.controller import (
     FAULT_CORR_MISMATCH, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, LOG_COLUMNS, Y_LOGGABLE_KN,
     Y_UNREADABLE_KN, fault_pendant_lines,
@@ -176,6 +178,59 @@ def verify_module(path: Path, job_path: Path | None = None, seed: int | None = N
     return report
 
 
+# --------------------------------------------------------------------------- a cell of several modules
+def verify_cell(module_paths, main_path: Path | None = None, seed: int | None = None) -> list[Report]:
+    """Several generated modules in one task, as a production cell loads them, with the cell's main
+    program ``main_path`` (default: a main calling each module's entry routine in turn).
+
+    Each module's job comes from its header; while its entry routine runs, the sensor and the path
+    correction are that job's plant's. Every weld module the main program ran is compared with the
+    reference model (log in its own file, corrections, pendant, motions, envelope); a module the
+    main program did not call gets a note.
+    """
+    texts, jobs = [], []
+    for path in map(Path, module_paths):
+        try:
+            text = path.read_text(encoding="latin-1")
+        except OSError as exc:
+            raise VerifyInputError(f"{path}: cannot read: {exc}") from None
+        texts.append((text, _display(path)))
+        jobs.append(load_job(job_of_module(path, text)))
+    targets = {j["job"]["target"] for j in jobs}
+    if len(targets) != 1:
+        raise VerifyInputError(f"the modules are for different targets: {', '.join(sorted(targets))}")
+    main = None
+    if main_path is not None:
+        try:
+            main = [(Path(main_path).read_text(encoding="latin-1"), _display(Path(main_path)))]
+        except OSError as exc:
+            raise VerifyInputError(f"{main_path}: cannot read: {exc}") from None
+    try:
+        program = load_cell(texts + (main or []), targets.pop(), tools=[j["robot"]["tool"] for j in jobs],
+                            wobjs=[j["robot"]["wobj"] for j in jobs],
+                            main_calls=None if main else [j.entry_routine for j in jobs])
+    except RapidError as exc:
+        raise VerifyInputError(str(exc)) from None
+    welds = {j.entry_routine: (config.wiring(j), config.plant(j, seed=seed)) for j in jobs}
+    devices = sorted({d for j in jobs for d in config.file_devices(j)})
+    runs = run_cell_task(program, welds, devices=devices)
+    reports = []
+    for (_, name), job in zip(texts, jobs):
+        report = Report(module=name, job=job.display_path, kind=job.kind)
+        reports.append(report)
+        run = runs[job.entry_routine]
+        if not run.motions:
+            report.notes.append(f"{job.entry_routine} was not called by the cell's main program")
+            continue
+        if job.kind != "weld":
+            report.notes.append("a step test in a cell is run, not compared (fswgen verify compares it alone)")
+            continue
+        n = _expected_samples(job)
+        ref32, ref_offsets, _ = _reference_weld(job, n, "float32", seed)
+        _compare_weld_run(report, "cell", job, run, ref32, ref_offsets)
+    return reports
+
+
 # --------------------------------------------------------------------------- weld modules
 def _reference_weld(job: Job, n: int, precision: str, seed: int | None, forces=None, plant=None,
                     corr_reading: str | None = None):
@@ -256,7 +311,8 @@ def _compare_weld_run(report, stage_name, job, run, ref, offsets, slack_mm: floa
     if fault == FAULT_NONE:
         motion, pendant = _motion_problems(job, run), []
     else:
-        motion, pendant = _fault_motion_problems(job, run, clearpath_mode), fault_pendant_lines(fault, ref[-1].k)
+        motion = _fault_motion_problems(job, run, clearpath_mode, ref[-1].k)
+        pendant = fault_pendant_lines(fault, ref[-1].k)
     if run.result.tp_lines != pendant:
         motion = motion + [f"teach pendant {run.result.tp_lines}, expected {pendant}"]
     log = _compare_run(report, stage_name, job, run, _expected_rows(ref, LOG_COLUMNS), offsets,
@@ -441,7 +497,7 @@ def _verify_guards(program, job: Job, report: Report, seed, n: int) -> None:
                                                   f"reference model ends with fault {last}", f"fault {code}"))
 
 
-def _fault_motion_problems(job: Job, run, clearpath_mode: str = "ends_motion") -> list[str]:
+def _fault_motion_problems(job: Job, run, clearpath_mode: str = "ends_motion", fault_k: int | None = None) -> list[str]:
     """After a guard: the traverse ends at the fault sample (ClearPath ends the interrupted MoveL)
     or at the end of that traverse segment at the latest (the MoveL resumes after StartMove), and
     the tool goes straight up."""
@@ -450,10 +506,13 @@ def _fault_motion_problems(job: Job, run, clearpath_mode: str = "ends_motion") -
         return [f"{len(moves)} motions after a guard fault, expected approach, plunge, traverse, exit, retract"]
     exit_, retr = moves[3], moves[4]
     # the retract starts when the traverse really ended (a motion record holds its planned end)
-    late_s = exit_["t_start_s"] - run.trap_start_s[-1] if run.trap_start_s else 0.0
-    within_s = 1e-6 if clearpath_mode == "ends_motion" else moves[2]["segment_s"] + 1e-6
-    if run.trap_start_s and not -1e-6 <= late_s <= within_s:
-        out.append(f"traverse ended at {exit_['t_start_s']:.6g} s, the guard tripped at {run.trap_start_s[-1]:.6g} s"
+    # (the sampling trap keeps its period until IDelete: the fault is at sample fault_k, not the last)
+    traps = run.trap_start_s
+    k = len(traps) - 1 if fault_k is None else min(fault_k, len(traps) - 1)
+    late_s = exit_["t_start_s"] - traps[k] if traps else 0.0
+    within_s = 1e-6 if clearpath_mode == "ends_motion" else TRAVERSE_SEGMENT_S + 1e-6
+    if traps and not -1e-6 <= late_s <= within_s:
+        out.append(f"traverse ended at {exit_['t_start_s']:.6g} s, the guard tripped at {traps[k]:.6g} s"
                    f" (ClearPath {clearpath_mode})")
     env = envelope(job)
     height = env.plate_mm - env.sign * job["robot"]["approach_height_mm"]
@@ -650,7 +709,7 @@ def _verify_steptest(program, job: Job, report: Report, seed) -> None:
 
     def compare_stopped(stage_name, run, rows, offsets, fault, slack_mm=0.0, clearpath_mode="ends_motion"):
         log = _compare_run(report, stage_name, job, run, rows, offsets, STEPTEST_COLUMNS,
-                           motion=_fault_motion_problems(job, run, clearpath_mode) if fault else None,
+                           motion=_fault_motion_problems(job, run, clearpath_mode, fault[1]) if fault else None,
                            pendant=fault_pendant_lines(*fault) if fault else [])
         _check_envelope(report.stages[-1], job, run, log, slack_mm=slack_mm)
 

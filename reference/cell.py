@@ -188,6 +188,53 @@ class CellRun:
         return out
 
 
+class _WeldProbe:
+    """One weld's view of a run: its plant behind the sensor and the correction, and its record."""
+
+    def __init__(self, wiring: Wiring, plant: ForcePlant | None, corr_reading: str | None):
+        self.wiring, self.plant = wiring, plant
+        self.act = Actuator(wiring, wiring.corr_mode if corr_reading is None else corr_reading)
+        self.axis = AXES[wiring.corr_axis]
+        self.sample_trap = wiring.sample_trap.lower()
+        self.run = CellRun(result=None)  # type: ignore[arg-type]
+        self.started = False  # the plant is reset at the first sensor reading
+        self.in_sample = False
+
+    def analog_input(self, signal: str, t: float) -> float:
+        run, plant = self.run, self.plant
+        if plant is None:
+            return 0.0
+        if not self.started:
+            plant.reset(self.wiring.depth0_mm)
+            self.started = True
+        force = plant.measure_kN()
+        if self.in_sample and len(run.forces_kN) < len(run.trap_start_s):
+            run.forces_kN.append(force)
+        return self.wiring.sensor_input(force)
+
+    def corr_write(self, x: float, y: float, z: float, t: float) -> None:
+        offset = (x, y, z)[self.axis]
+        depth = self.act.apply(offset)
+        self.run.offsets_mm.append(offset)
+        self.run.depths_mm.append(depth)
+        if self.plant is not None and self.started:
+            self.plant.command_depth_mm(depth)
+
+    def trap_start(self, name: str, t: float, vc) -> None:
+        if name.lower() == self.sample_trap:
+            self.in_sample = True
+            self.run.trap_start_s.append(t)
+            if vc is not None:
+                self.run.tcp_at_sample_mm.append(vc.tcp())
+
+    def trap_end(self, name: str, t: float) -> None:
+        if name.lower() == self.sample_trap:
+            self.in_sample = False
+            self.run.depth_at_sample_end_mm.append(self.act.depth_mm())
+            if self.plant is not None and self.started:
+                self.plant.advance()
+
+
 def run_cell(
     program,
     wiring: Wiring,
@@ -204,61 +251,70 @@ def run_cell(
     job declares it, wiring.corr_mode). entry: the routine to start (default
     :func:`default_entry`: main, else the module's entry routine).
     """
-    run = CellRun(result=None)  # type: ignore[arg-type]
-    corr_reading = wiring.corr_mode if corr_reading is None else corr_reading
-    act = Actuator(wiring, corr_reading)
-    axis = AXES[wiring.corr_axis]
-    sample_trap = wiring.sample_trap.lower()
-    forces, trap_starts, tcps = run.forces_kN, run.trap_start_s, run.tcp_at_sample_mm
-    offsets, depths = run.offsets_mm, run.depths_mm
-    started = False  # the plant is reset at the first sensor reading
-    in_sample = False
+    probe = _WeldProbe(wiring, plant, corr_reading)
+    vc: VirtualController | None = None
+    hooks = Hooks(
+        analog_input=probe.analog_input, corr_write=probe.corr_write,
+        on_trap_start=lambda name, t: probe.trap_start(name, t, vc), on_trap_end=probe.trap_end,
+        on_move=probe.run.motions.append, tpwrite=tpwrite,
+    )
+    vc_settings["corr_mode"] = probe.act.robot_mode
+    vc = VirtualController(program, files_dir=files_dir, signals={wiring.force_signal: "ai"}, hooks=hooks, **vc_settings)
+    probe.run.result = vc.run(default_entry(program) if entry is None else entry)
+    return probe.run
+
+
+def run_cell_task(program, welds: dict, files_dir: Path | None = None, tpwrite=None, entry: str = "main",
+                  **vc_settings) -> dict[str, CellRun]:
+    """Run a task of several weld modules: ``welds`` maps each entry routine to its (wiring, plant).
+
+    While an entry routine runs (on_call until on_return), the sensor and the path correction are
+    that weld's, and its motions, samples and corrections go to its own CellRun (all share the run's
+    result: pendant lines, files). The robot's CorrWrite reading is each job's declared one.
+    """
+    probes = {name.lower(): _WeldProbe(w, p, None) for name, (w, p) in welds.items()}
+    active: list[_WeldProbe] = []  # the weld routine running now (innermost last)
     vc: VirtualController | None = None
 
-    def analog_input(signal: str, t: float) -> float:
-        nonlocal started
-        if plant is None:
-            return 0.0
-        if not started:
-            plant.reset(wiring.depth0_mm)
-            started = True
-        force = plant.measure_kN()
-        if in_sample and len(forces) < len(trap_starts):
-            forces.append(force)
-        return wiring.sensor_input(force)
+    def current() -> _WeldProbe | None:
+        return active[-1] if active else None
 
-    def corr_write(x: float, y: float, z: float, t: float) -> None:
-        offset = (x, y, z)[axis]
-        depth = act.apply(offset)
-        offsets.append(offset)
-        depths.append(depth)
-        if plant is not None and started:
-            plant.command_depth_mm(depth)
+    def on_call(name: str, t: float) -> None:
+        if name.lower() in probes:
+            active.append(probes[name.lower()])
 
-    def on_trap_start(name: str, t: float) -> None:
-        nonlocal in_sample
-        if name.lower() == sample_trap:
-            in_sample = True
-            trap_starts.append(t)
-            if vc is not None:
-                tcps.append(vc.tcp())
+    def on_return(name: str, t: float) -> None:
+        if name.lower() in probes and active and active[-1] is probes[name.lower()]:
+            active.pop()
 
-    def on_trap_end(name: str, t: float) -> None:
-        nonlocal in_sample
-        if name.lower() == sample_trap:
-            in_sample = False
-            run.depth_at_sample_end_mm.append(act.depth_mm())
-            if plant is not None and started:
-                plant.advance()
+    def analog_input(signal, t):
+        p = current()
+        return p.analog_input(signal, t) if p is not None else 0.0
+
+    def corr_write(x, y, z, t):
+        if current() is not None:
+            current().corr_write(x, y, z, t)
+
+    def on_move(m):
+        if current() is not None:
+            current().run.motions.append(m)
 
     hooks = Hooks(
-        analog_input=analog_input, corr_write=corr_write, on_trap_start=on_trap_start,
-        on_trap_end=on_trap_end, on_move=run.motions.append, tpwrite=tpwrite,
+        analog_input=analog_input, corr_write=corr_write,
+        on_trap_start=lambda n, t: current() is not None and current().trap_start(n, t, vc),
+        on_trap_end=lambda n, t: current() is not None and current().trap_end(n, t),
+        on_move=on_move, tpwrite=tpwrite, on_call=on_call, on_return=on_return,
     )
-    vc_settings["corr_mode"] = corr_reading
-    vc = VirtualController(program, files_dir=files_dir, signals={wiring.force_signal: "ai"}, hooks=hooks, **vc_settings)
-    run.result = vc.run(default_entry(program) if entry is None else entry)
-    return run
+    modes = {p.wiring.corr_mode for p in probes.values()}
+    if len(modes) > 1:
+        raise ValueError("the welds of one task declare different CorrWrite readings")
+    signals = {p.wiring.force_signal: "ai" for p in probes.values()}
+    vc = VirtualController(program, files_dir=files_dir, signals=signals, hooks=hooks, corr_mode=modes.pop(),
+                           **vc_settings)
+    result = vc.run(entry)
+    for p in probes.values():
+        p.run.result = result
+    return {name: probes[name.lower()].run for name in welds}
 
 
 def default_entry(program) -> str:
