@@ -174,8 +174,9 @@ SCHEMA: dict[str, dict[str, Field]] = {
 # The robot cell: I/O, path correction, weld path, log file (used by both job kinds).
 # Points are in the work object, on the plate surface (depth 0); the depth goes along
 # corr_axis with corr_sign (-1: deeper = tool moves -z in the work object).
-# Guards of the weld module (issue 6). Each acts on the scaled force reading y of a sample
-# before it is used; a fault holds the depth, stops the traverse and retracts.
+# Guards of the weld module (issue 6) and of the step test (its sensor range and force maximum,
+# issue 12). Each acts on the scaled force reading y of a sample before it is used; a fault holds
+# the depth, stops the traverse and retracts.
 _MACHINE_WHY = "the machine's force maximum, the JR3's axial range; safety envelope {}"
 SCHEMA["guards"] = {
     "sensor_min_kN": F(0.5, lo=0.0, hi=env.MACHINE_FORCE_MAX_KN, lo_open=True,
@@ -809,7 +810,8 @@ def schema_markdown() -> str:
             if f.hi is not None:
                 allowed.append(f"{'<' if f.hi_open else '<='} {f.hi:g}")
             doc = f.doc.replace("|", "/")
-            if kinds != ["weld", "steptest"] and len(kinds) == 1:
-                doc = f"({kinds[0]} jobs) {doc}"
+            key_kinds = [k for k in kinds if (section, key) not in KIND_UNUSED_KEYS.get(k, set())]
+            if key_kinds != ["weld", "steptest"] and len(key_kinds) == 1:
+                doc = f"({key_kinds[0]} jobs) {doc}"
             rows.append(f"| `{section}.{key}` | {typ} | {default} | {'; '.join(allowed)} | {doc} |")
     return "\n".join(rows)

@@ -252,15 +252,21 @@ def _robot(job: Job, target: str) -> dict:
 TRAVERSE_SEGMENT_S = 1.0
 
 
-def _traverse_segments(job: Job) -> dict:
-    """The traverse as TRAV_N equal segments of at most TRAVERSE_SEGMENT_S: the step per segment
-    along each axis (the last segment ends on P_END itself)."""
+def traverse_segments(job: Job) -> int:
+    """TRAV_N: the fewest equal segments of at most TRAVERSE_SEGMENT_S the traverse takes."""
     import math
 
     rob = job["robot"]
+    seconds = math.dist(rob["start_mm"], rob["end_mm"]) / job["process"]["v_mm_s"]
+    return max(1, math.ceil(seconds / TRAVERSE_SEGMENT_S - 1e-9))
+
+
+def _traverse_segments(job: Job) -> dict:
+    """The traverse as TRAV_N equal segments of at most TRAVERSE_SEGMENT_S: the step per segment
+    along each axis (the last segment ends on P_END itself)."""
+    rob = job["robot"]
     start, end = rob["start_mm"], rob["end_mm"]
-    seconds = math.dist(start, end) / job["process"]["v_mm_s"]
-    n = max(1, math.ceil(seconds / TRAVERSE_SEGMENT_S - 1e-9))
+    n = traverse_segments(job)
     steps = [(e - s) / n for s, e in zip(start, end)]
     axis = rob["corr_axis"]
     args = ", ".join(f"trav_seg * TRAV_D{a.upper()}" + (" + CORR_SIGN * D0" if a == axis else "") for a in "xyz")

@@ -27,6 +27,7 @@ from generator.job import Job, JobError, load_job, steptest_initial_depth_mm
 from generator.logs import LogError, parse_log
 from generator.render import (
     CORR_TOL_MM, LOG_DECIMALS, REPO_ROOT, STEPTEST_COLUMNS, TRAVERSE_SEGMENT_S, plunge_speed_mm_s, steptest_schedule,
+    traverse_segments,
 )
 from generator import envelope as safety_envelope
 from reference.cell import (
@@ -870,6 +871,9 @@ def _motion_problems(job: Job, run) -> list[str]:
         if off > 1e-3 or not -1e-6 <= along <= 1 + 1e-6:
             out.append(f"traverse segment to {_xyz(q)} mm, not on the weld path from {_xyz(p0)} to {_xyz(p1)}")
             break
+    want_n = traverse_segments(job)
+    if len(trav["segments"]) != want_n:
+        out.append(f"traverse in {len(trav['segments'])} segments, the job's path takes {want_n}")
     if trav["segment_s"] > TRAVERSE_SEGMENT_S + 1e-6:
         out.append(f"traverse segment of {trav['segment_s']:.6g} s, longer than {TRAVERSE_SEGMENT_S:g} s")
     dwell = moves[2]["t_start_s"] - moves[1]["t_end_s"]
