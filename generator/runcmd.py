@@ -223,7 +223,8 @@ def cmd_verify(args) -> int:
             f64 = ""
             if r.float64:
                 f64 = "; float64 " + ("within tolerance" if all(v["ok"] for v in r.float64.values()) else "OUT OF TOLERANCE")
-            n = max((s.samples for s in r.stages), default=0)
+            # the nominal weld's samples (a stage with slow traps may take more: the segments wait for them)
+            n = next((s.samples for s in r.stages if s.name == "closed_loop"), max((s.samples for s in r.stages), default=0))
             print(f"{'ok  ' if r.ok else 'FAIL'} {r.module}: {n} samples; {stages}{f64}; {r.overruns} overrun(s)")
             for note in r.notes:
                 print(f"     note: {note}")

@@ -46,7 +46,9 @@ def assert_stopped_and_retracted(r, log, code, k_fault):
     assert out["target_mm"][2] == pytest.approx(0.0, abs=1e-4) and out["v_mm_s"] <= 0.5
     assert retract["target_mm"][2] == pytest.approx(5.0, abs=1e-4)
     assert retract["v_mm_s"] == pytest.approx(JOB["robot"]["retract_speed_mm_s"])
-    assert retract["target_mm"][0] < trav["target_mm"][0] - 100  # well before the end of the weld
+    assert retract["target_mm"][0] < JOB["robot"]["end_mm"][0] - 100  # well before the end of the weld
+    # the tool left the path inside the traverse segment the fault cleared (92 segments of 200 mm)
+    assert trav["target_mm"][0] - 200 / 92 - 1e-3 <= out["start_mm"][0] <= trav["target_mm"][0]
 
 
 def test_sensor_out_of_range_holds_depth_stops_and_retracts():
