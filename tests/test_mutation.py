@@ -53,8 +53,8 @@ FIG7_JOB = REPO_ROOT / "generator" / "jobs" / "fig7_constant.toml"
 _NUM = r"(?<![A-Za-z0-9_.])(?:\d+(?:\.\d*)?(?:[Ee][+-]?\d+)?|\.\d+(?:[Ee][+-]?\d+)?)"
 _TOKEN = re.compile(rf"(?P<num>{_NUM})|(?P<id>[A-Za-z_]\w*)|(?P<op>:=|<>|>=|<=|[-+*/<>=])|(?P<other>\S)")
 SWAP = {"+": "-", "-": "+", "*": "/", "/": "*", ">": ">=", ">=": ">", "<": "<=", "<=": "<", "<>": "=", "=": "<>"}
-_ROUTINE = re.compile(r"(PROC|FUNC\s+\w+|TRAP)\s+(\w+)")
-_CONST = re.compile(r"CONST\s+(\w+)\s+(\w+)")
+_ROUTINE = re.compile(r"(?:LOCAL\s+)?(PROC|FUNC\s+\w+|TRAP)\s+(\w+)")
+_CONST = re.compile(r"(?:LOCAL\s+)?CONST\s+(\w+)\s+(\w+)")
 
 
 def code_of(line: str) -> str:
@@ -378,7 +378,7 @@ def test_site_scan_finds_what_the_module_holds(fig7):
         assert f"CONST {name}" in consts, name
     assert sum(1 for s in lits if s.key[1] == "CONST P_START") == 17
     assert sum(1 for s in lits if s.part == "v_tcp") == 4
-    numtostr = [s for s in lits if "NumToStr(" in lines[s.line] and s.key[0] == T]
+    numtostr = [s for s in lits if "NumToStr(" in lines[s.line] and s.key[0] == "LogSample"]
     assert len(numtostr) == len(V.LOG_COLUMNS)  # the decimals of every logged column
     assert not any("!" in lines[s.line][:s.col] for s in all_sites)  # nothing inside comments
     assert all(s.key[0] in (T, "RefAt") for s in ops)

@@ -122,7 +122,7 @@ def _with_meta(src: Path, dst: Path, key: str, value: str | None) -> Path:
 
 @pytest.mark.parametrize("key,value,named", [
     ("hash", "0123456789abcdef", "the log's hash 0123456789abcdef is not the job's "),
-    ("module", "FswOther", "the log's module FswOther is not the job's FswFig8"),
+    ("module", "FswOther", "the log's module FswOther is not the job's fig8_steps"),
     ("job", "someone_else", "the log's job someone_else is not the job's "),
     ("hash", None, "the log has no '# hash=' line"),
 ])
