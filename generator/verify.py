@@ -129,16 +129,21 @@ def job_of_module(path: Path, text: str) -> Path:
 
 
 _GLOBAL_PROC = re.compile(r"^[ \t]*PROC[ \t]+([A-Za-z]\w*)[ \t]*\([ \t]*\)", re.M)
+_MAIN = re.compile(r"^[ \t]*PROC[ \t]+main\b", re.M | re.I)
 
 
-def module_entry_routine(text: str) -> str | None:
-    """main when the module has it, else its one global PROC without parameters (every other
-    routine of a generated module is LOCAL); None when there is no such routine or several."""
+def module_entry_routine(text: str, job: Job) -> str | None:
+    """What verify starts: main when the module has one (a standalone module), else the job's entry
+    routine; for a module generated from another job, its one global PROC (every other routine of a
+    generated module is LOCAL). None: nothing to start."""
     code = "\n".join(line.split("!")[0] for line in text.splitlines())
-    names = _GLOBAL_PROC.findall(code)
-    if any(n.lower() == "main" for n in names):
+    if _MAIN.search(code):
         return "main"
-    return names[0] if len(names) == 1 else None
+    names = _GLOBAL_PROC.findall(code)
+    for name in names:
+        if name.lower() == job.entry_routine.lower():
+            return name
+    return names[0] if len(names) == 1 and _HEADER_JOB.search(text) else None
 
 
 def load_tolerances() -> dict[str, dict[str, float]]:
@@ -160,9 +165,9 @@ def verify_module(path: Path, job_path: Path | None = None, seed: int | None = N
     try:
         # the cell declares the job's own tool and work object
         # a module without main runs in a cell whose minimal main calls the module's entry routine
-        entry = module_entry_routine(text)
+        entry = module_entry_routine(text, job)
         if entry is None:
-            raise VerifyInputError(f"{_display(path)}: neither PROC main nor one global PROC (the entry routine)")
+            raise VerifyInputError(f"{_display(path)}: neither PROC main nor the job's entry routine {job.entry_routine}")
         program = cell_program(text, _display(path), target, job["robot"]["tool"], job["robot"]["wobj"],
                                entry=None if entry.lower() == "main" else entry)
     except RapidError as exc:

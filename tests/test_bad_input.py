@@ -383,6 +383,8 @@ def test_bad_rapid_run_refused(data, needles, tmp_path):
 @pytest.mark.parametrize("data,needles", [c[1:] for c in RAPID_CASES[:4]], ids=[c[0] for c in RAPID_CASES[:4]])
 def test_bad_rapid_verify_refused(data, needles, tmp_path):
     (tmp_path / "bad.mod").write_bytes(data)
+    if b"PROC main" not in data:  # verify starts main or the job's entry routine (issue 12)
+        needles = ["bad.mod: neither PROC main nor the job's entry routine FswWeld_fig7_constant"]
     refused(cli("verify", "bad.mod", "--job", "fig7_constant", cwd=tmp_path), "fswgen: ", *needles)
 
 

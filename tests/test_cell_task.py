@@ -83,7 +83,7 @@ def test_error_handler_takes_the_tool_out_reports_and_cleans_up():
     run = run_cell(_fig7_program(text, main), config.wiring(job), config.plant(job))
     res = run.result
     assert res.live_interrupts == [] and res.connected_corrections == [] and res.open_files == []
-    assert res.tp_lines[0].startswith("FSW: run-time error ") and res.tp_lines[-1] == "cell: weld failed"
+    assert res.tp_lines[0].startswith("FSW: the weld stopped on run-time error ") and res.tp_lines[-1] == "cell: weld failed"
     moves = run.moves
     assert [m["corr"] for m in moves] == [False, False, True, False, False]
     exit_, up = moves[3], moves[4]
