@@ -181,7 +181,7 @@ MODULE fig7_constant
     StartMove;
     IF in_plate Retract;
     Cleanup;
-    TPWrite "FSW: run-time error " + NumToStr(ERRNO, 0) + ", the weld stopped";
+    TPWrite "FSW: the weld stopped on run-time error " \Num:=ERRNO;
     RAISE;
   UNDO
     Cleanup;

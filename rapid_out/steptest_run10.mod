@@ -129,7 +129,7 @@ MODULE steptest_run10
     StartMove;
     IF in_plate Retract;
     Cleanup;
-    TPWrite "FSW: run-time error " + NumToStr(ERRNO, 0) + ", the weld stopped";
+    TPWrite "FSW: the weld stopped on run-time error " \Num:=ERRNO;
     RAISE;
   UNDO
     Cleanup;
