@@ -274,6 +274,8 @@ def exercise_raw() -> dict:
                         "durations_s": [0.1, 0.1, 0.1, 2.7, 3.0, 4.0, 2.0, 2.0]}
     raw["robot"] = {"force_scale_kN_per_V": 0.5, "force_offset_kN": 0.25, "end_mm": [32.0, 0.0, 0.0]}
     raw["plant"].update(noise_std_kN=0.01, ripple_amplitude_kN=0.0)
+    # the 5.3 kN step needs a force maximum 0.5 kN above it (safety envelope G3)
+    raw["guards"] = {"force_abort_kN": 5.8}
     return raw
 
 
