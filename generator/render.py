@@ -235,7 +235,37 @@ def _robot(job: Job, target: str) -> dict:
         "offs_exit": _offs_args(rob["corr_axis"], "-CORR_SIGN * d_prev"),
         "offs_retract": _offs_args(rob["corr_axis"], "-CORR_SIGN * (APPROACH_MM + d_prev)"),
         "log_required": "TRUE" if rob["log_required"] else "FALSE",
+        **_traverse_segments(job),
     }
+
+
+#: the longest a traverse segment lasts, s. Whether ClearPath in the guard's TRAP ends the interrupted
+#: MoveL or lets it resume toward its target after StartMove is not documented (docs/robot.md); the
+#: entry routine tests the fault between segments, so under either reading the tool leaves the weld
+#: path within one segment of the fault.
+TRAVERSE_SEGMENT_S = 1.0
+
+
+def traverse_segments(job: Job) -> int:
+    """TRAV_N: the fewest equal segments of at most TRAVERSE_SEGMENT_S the traverse takes."""
+    import math
+
+    rob = job["robot"]
+    seconds = math.dist(rob["start_mm"], rob["end_mm"]) / job["process"]["v_mm_s"]
+    return max(1, math.ceil(seconds / TRAVERSE_SEGMENT_S - 1e-9))
+
+
+def _traverse_segments(job: Job) -> dict:
+    """The traverse as TRAV_N equal segments of at most TRAVERSE_SEGMENT_S: the step per segment
+    along each axis (the last segment ends on P_END itself)."""
+    rob = job["robot"]
+    start, end = rob["start_mm"], rob["end_mm"]
+    n = traverse_segments(job)
+    steps = [(e - s) / n for s, e in zip(start, end)]
+    axis = rob["corr_axis"]
+    args = ", ".join(f"trav_seg * TRAV_D{a.upper()}" + (" + CORR_SIGN * D0" if a == axis else "") for a in "xyz")
+    return {"trav_n": n, "trav_steps": [(f"TRAV_D{a.upper()}", rapid_num(st)) for a, st in zip("xyz", steps)],
+            "offs_segment": args}
 
 
 def _cell_common(job: Job, ctx: dict) -> None:
@@ -278,7 +308,7 @@ def _common(job: Job, kind_title: str) -> dict:
     target = job["job"]["target"]
     if target not in TARGETS:  # pragma: no cover - the schema restricts it
         raise JobError(job.path, "job.target", f"unknown target {target!r}")
-    module = _ident(job, "job.module", job["job"]["module"], declared=True)
+    module = job.module_name  # checked at load (generator/job.py _check_names)
     name = _text(job, "job.name", job["job"]["name"])
     desc = _text(job, "job.description", job["job"]["description"])
     label = _text(job, "job file", job_label(job))
@@ -286,7 +316,8 @@ def _common(job: Job, kind_title: str) -> dict:
         "target": target,
         "target_header": TARGETS[target].header,
         "module": module,
-        "version": __version__,
+        "entry": job.entry_routine,
+        "standalone": job.standalone,
         "job_label": label,
         "job_hash": job.source_hash,
         "job_name": name,
@@ -408,6 +439,9 @@ def steptest_context(job: Job) -> dict:
          "depth rate limit per sample, mm"),
         ("F_SCALE", job["robot"]["force_scale_kN_per_V"], "force = F_SCALE * AInput + F_OFFSET"),
         ("F_OFFSET", job["robot"]["force_offset_kN"], "kN"),
+        ("SENSOR_MIN", job["guards"]["sensor_min_kN"], CONST_DOCS["SENSOR_MIN"]),
+        ("SENSOR_MAX", job["guards"]["sensor_max_kN"], CONST_DOCS["SENSOR_MAX"]),
+        ("F_ABORT", job["guards"]["force_abort_kN"], "guard: a higher force stops the test, kN"),
     ]
     ctx["consts"] = [(n, rapid_num(v), doc) for n, v, doc in consts]
     ctx["segments"] = [(rapid_num(lv), rapid_num(dur)) for lv, dur in zip(levels, durations)]
@@ -418,6 +452,11 @@ def steptest_context(job: Job) -> dict:
         "seconds": sum(durations),
     }
     _cell_common(job, ctx)
+    g = job["guards"]
+    ctx["guards"] = {"smin": rapid_num(g["sensor_min_kN"]), "smax": rapid_num(g["sensor_max_kN"]),
+                     "fmax": rapid_num(g["force_abort_kN"])}
+    ctx["y_loggable"] = rapid_num(Y_LOGGABLE_KN)
+    ctx["y_unreadable"] = rapid_num(Y_UNREADABLE_KN)
     exprs = {"k": "k", "t_s": "k * T_S", "F_raw_kN": "y", "d_cmd_mm": "d"}
     ctx["log_header"] = _header_lines(STEPTEST_COLUMNS)
     ctx["log_pieces"] = log_pieces([(c, exprs[c], LOG_DECIMALS[c]) for c in STEPTEST_COLUMNS])
@@ -465,7 +504,11 @@ def render(job: Job) -> str:
         declared = scan_identifiers(text, target)
     except DuplicateNameError as exc:
         if exc.name.lower() == ctx["module"].lower():
-            raise JobError(job.path, "job.module", f"{ctx['module']!r} is also a name inside the module") from None
+            raise JobError(job.path, "job file name", f"{ctx['module']!r} (the module's name) is also a name inside"
+                           " the module") from None
+        if exc.name.lower() == ctx["entry"].lower():
+            key = "robot.entry" if job["robot"]["entry"] is not None else "job file name"
+            raise JobError(job.path, key, f"{ctx['entry']!r} (the entry routine) is also a name inside the module") from None
         raise RenderError(f"{job_label(job)}: {exc}") from None
     except RapidFormatError as exc:
         raise RenderError(f"{job_label(job)}: {exc}") from None

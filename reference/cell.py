@@ -164,12 +164,75 @@ class CellRun:
     depths_mm: list[float] = field(default_factory=list)  # depth the plant received in each sample
     forces_kN: list[float] = field(default_factory=list)  # force the sensor showed in each sample
     trap_start_s: list[float] = field(default_factory=list)
-    moves: list[dict] = field(default_factory=list)
+    motions: list[dict] = field(default_factory=list)  # every motion instruction, as the controller ran it
     tcp_at_sample_mm: list[list[float]] = field(default_factory=list)
     depth_at_sample_end_mm: list[float] = field(default_factory=list)  # the tool's depth after each sample
 
     def file_text(self, name: str) -> str | None:
         return self.result.files.get(name)
+
+    @property
+    def moves(self) -> list[dict]:
+        """The motions with each traverse as one: consecutive corrected motions (\\Corr) at one speed
+        are the segments of one traverse (``segments``: their targets, ``segment_s``: the longest's
+        duration)."""
+        out: list[dict] = []
+        for m in self.motions:
+            last = out[-1] if out else None
+            if last is not None and m["corr"] and last["corr"] and m["v_mm_s"] == last["v_mm_s"]:
+                last["segments"].append(list(m["target_mm"]))
+                last["segment_s"] = max(last["segment_s"], m["t_end_s"] - m["t_start_s"])
+                last.update(target_mm=list(m["target_mm"]), orient=list(m["orient"]), t_end_s=m["t_end_s"])
+            else:
+                out.append(dict(m, segments=[list(m["target_mm"])], segment_s=m["t_end_s"] - m["t_start_s"]))
+        return out
+
+
+class _WeldProbe:
+    """One weld's view of a run: its plant behind the sensor and the correction, and its record."""
+
+    def __init__(self, wiring: Wiring, plant: ForcePlant | None, corr_reading: str | None):
+        self.wiring, self.plant = wiring, plant
+        self.act = Actuator(wiring, wiring.corr_mode if corr_reading is None else corr_reading)
+        self.axis = AXES[wiring.corr_axis]
+        self.sample_trap = wiring.sample_trap.lower()
+        self.run = CellRun(result=None)  # type: ignore[arg-type]
+        self.started = False  # the plant is reset at the first sensor reading
+        self.in_sample = False
+
+    def analog_input(self, signal: str, t: float) -> float:
+        run, plant = self.run, self.plant
+        if plant is None:
+            return 0.0
+        if not self.started:
+            plant.reset(self.wiring.depth0_mm)
+            self.started = True
+        force = plant.measure_kN()
+        if self.in_sample and len(run.forces_kN) < len(run.trap_start_s):
+            run.forces_kN.append(force)
+        return self.wiring.sensor_input(force)
+
+    def corr_write(self, x: float, y: float, z: float, t: float) -> None:
+        offset = (x, y, z)[self.axis]
+        depth = self.act.apply(offset)
+        self.run.offsets_mm.append(offset)
+        self.run.depths_mm.append(depth)
+        if self.plant is not None and self.started:
+            self.plant.command_depth_mm(depth)
+
+    def trap_start(self, name: str, t: float, vc) -> None:
+        if name.lower() == self.sample_trap:
+            self.in_sample = True
+            self.run.trap_start_s.append(t)
+            if vc is not None:
+                self.run.tcp_at_sample_mm.append(vc.tcp())
+
+    def trap_end(self, name: str, t: float) -> None:
+        if name.lower() == self.sample_trap:
+            self.in_sample = False
+            self.run.depth_at_sample_end_mm.append(self.act.depth_mm())
+            if self.plant is not None and self.started:
+                self.plant.advance()
 
 
 def run_cell(
@@ -179,68 +242,90 @@ def run_cell(
     files_dir: Path | None = None,
     tpwrite=None,
     corr_reading: str | None = None,
+    entry: str | None = None,
     **vc_settings,
 ) -> CellRun:
-    """Run ``main`` of a loaded program with the plant behind the sensor and the correction.
+    """Run a loaded program with the plant behind the sensor and the correction.
 
     corr_reading: how the robot's CorrWrite acts, "absolute" or "incremental" (default: as the
-    job declares it, wiring.corr_mode).
+    job declares it, wiring.corr_mode). entry: the routine to start (default
+    :func:`default_entry`: main, else the module's entry routine).
     """
-    run = CellRun(result=None)  # type: ignore[arg-type]
-    corr_reading = wiring.corr_mode if corr_reading is None else corr_reading
-    act = Actuator(wiring, corr_reading)
-    axis = AXES[wiring.corr_axis]
-    sample_trap = wiring.sample_trap.lower()
-    forces, trap_starts, tcps = run.forces_kN, run.trap_start_s, run.tcp_at_sample_mm
-    offsets, depths = run.offsets_mm, run.depths_mm
-    started = False  # the plant is reset at the first sensor reading
-    in_sample = False
+    probe = _WeldProbe(wiring, plant, corr_reading)
+    vc: VirtualController | None = None
+    hooks = Hooks(
+        analog_input=probe.analog_input, corr_write=probe.corr_write,
+        on_trap_start=lambda name, t: probe.trap_start(name, t, vc), on_trap_end=probe.trap_end,
+        on_move=probe.run.motions.append, tpwrite=tpwrite,
+    )
+    vc_settings["corr_mode"] = probe.act.robot_mode
+    vc = VirtualController(program, files_dir=files_dir, signals={wiring.force_signal: "ai"}, hooks=hooks, **vc_settings)
+    probe.run.result = vc.run(default_entry(program) if entry is None else entry)
+    return probe.run
+
+
+def run_cell_task(program, welds: dict, files_dir: Path | None = None, tpwrite=None, entry: str = "main",
+                  **vc_settings) -> dict[str, CellRun]:
+    """Run a task of several weld modules: ``welds`` maps each entry routine to its (wiring, plant).
+
+    While an entry routine runs (on_call until on_return), the sensor and the path correction are
+    that weld's, and its motions, samples and corrections go to its own CellRun (all share the run's
+    result: pendant lines, files). The robot's CorrWrite reading is each job's declared one.
+    """
+    probes = {name.lower(): _WeldProbe(w, p, None) for name, (w, p) in welds.items()}
+    active: list[_WeldProbe] = []  # the weld routine running now (innermost last)
     vc: VirtualController | None = None
 
-    def analog_input(signal: str, t: float) -> float:
-        nonlocal started
-        if plant is None:
-            return 0.0
-        if not started:
-            plant.reset(wiring.depth0_mm)
-            started = True
-        force = plant.measure_kN()
-        if in_sample and len(forces) < len(trap_starts):
-            forces.append(force)
-        return wiring.sensor_input(force)
+    def current() -> _WeldProbe | None:
+        return active[-1] if active else None
 
-    def corr_write(x: float, y: float, z: float, t: float) -> None:
-        offset = (x, y, z)[axis]
-        depth = act.apply(offset)
-        offsets.append(offset)
-        depths.append(depth)
-        if plant is not None and started:
-            plant.command_depth_mm(depth)
+    def on_call(name: str, t: float) -> None:
+        if name.lower() in probes:
+            active.append(probes[name.lower()])
 
-    def on_trap_start(name: str, t: float) -> None:
-        nonlocal in_sample
-        if name.lower() == sample_trap:
-            in_sample = True
-            trap_starts.append(t)
-            if vc is not None:
-                tcps.append(vc.tcp())
+    def on_return(name: str, t: float) -> None:
+        if name.lower() in probes and active and active[-1] is probes[name.lower()]:
+            active.pop()
 
-    def on_trap_end(name: str, t: float) -> None:
-        nonlocal in_sample
-        if name.lower() == sample_trap:
-            in_sample = False
-            run.depth_at_sample_end_mm.append(act.depth_mm())
-            if plant is not None and started:
-                plant.advance()
+    def analog_input(signal, t):
+        p = current()
+        return p.analog_input(signal, t) if p is not None else 0.0
+
+    def corr_write(x, y, z, t):
+        if current() is not None:
+            current().corr_write(x, y, z, t)
+
+    def on_move(m):
+        if current() is not None:
+            current().run.motions.append(m)
 
     hooks = Hooks(
-        analog_input=analog_input, corr_write=corr_write, on_trap_start=on_trap_start,
-        on_trap_end=on_trap_end, on_move=run.moves.append, tpwrite=tpwrite,
+        analog_input=analog_input, corr_write=corr_write,
+        on_trap_start=lambda n, t: current() is not None and current().trap_start(n, t, vc),
+        on_trap_end=lambda n, t: current() is not None and current().trap_end(n, t),
+        on_move=on_move, tpwrite=tpwrite, on_call=on_call, on_return=on_return,
     )
-    vc_settings["corr_mode"] = corr_reading
-    vc = VirtualController(program, files_dir=files_dir, signals={wiring.force_signal: "ai"}, hooks=hooks, **vc_settings)
-    run.result = vc.run()
-    return run
+    modes = {p.wiring.corr_mode for p in probes.values()}
+    if len(modes) > 1:
+        raise ValueError("the welds of one task declare different CorrWrite readings")
+    signals = {p.wiring.force_signal: "ai" for p in probes.values()}
+    vc = VirtualController(program, files_dir=files_dir, signals=signals, hooks=hooks, corr_mode=modes.pop(),
+                           **vc_settings)
+    result = vc.run(entry)
+    for p in probes.values():
+        p.run.result = result
+    return {name: probes[name.lower()].run for name in welds}
+
+
+def default_entry(program) -> str:
+    """What a run starts: ``main`` when the program has one, else the module's one global PROC
+    without parameters (a generated module's entry routine, every other routine being LOCAL)."""
+    if "main" in program.routines:
+        return "main"
+    modules = getattr(program, "modules", None) or [program.module]
+    found = [r.name for m in modules for r in m.routines
+             if r.kind == "PROC" and (r.scope or "").upper() != "LOCAL" and not r.params]
+    return found[0] if len(found) == 1 else "main"  # none or several: the controller names the problem
 
 
 #: the cell's declaration of a job's own tool and work object: a TCP on the flange axis and the
@@ -250,22 +335,38 @@ _WOBJDATA = '[FALSE, TRUE, "", [[0, 0, 0], [1, 0, 0, 0]], [[0, 0, 0], [1, 0, 0, 
 _PREDEFINED_CELL = {"tool0", "wobj0"}
 
 
-def cell_program(text: str, filename: str, target: str = "irc5", tool: str = "tool0", wobj: str = "wobj0"):
-    """Load a module on a cell that declares the tooldata ``tool`` and the wobjdata ``wobj``.
+def cell_program(text: str, filename: str, target: str = "irc5", tool: str = "tool0", wobj: str = "wobj0",
+                 entry: str | None = None):
+    """Load a module into a cell's task: beside it a system module declaring the tooldata ``tool``
+    and the wobjdata ``wobj`` (tool0 and wobj0 are predefined), and, for a module without main, the
+    cell's minimal main program that calls its entry routine ``entry``."""
+    return load_cell([(text, filename)], target, tool=tool, wobj=wobj,
+                     main_calls=[entry] if entry is not None else None)
 
-    The declarations are added on the module's MODULE line (so every line number stays the
-    module's own); tool0 and wobj0 are predefined and not declared again.
-    """
-    decls = []
-    if tool.lower() not in _PREDEFINED_CELL:
-        decls.append(f"PERS tooldata {tool} := {_TOOLDATA};")
-    if wobj.lower() not in _PREDEFINED_CELL:
-        decls.append(f"PERS wobjdata {wobj} := {_WOBJDATA};")
-    if decls:
-        lines = text.split("\n")
-        for i, line in enumerate(lines):
-            if line.lstrip().upper().startswith("MODULE "):
-                lines[i] = line + " " + " ".join(decls)
-                break
-        text = "\n".join(lines)
-    return load_program(text, filename, target=target)
+
+def cell_system_module(tools=("tool0",), wobjs=("wobj0",), name: str = "FswCell") -> str:
+    """The cell's system module: the tooldata and wobjdata the modules name (a TCP on the flange
+    axis, the work object at the world frame: the plate's coordinates are the work object's)."""
+    lines = [f"MODULE {name}(SYSMODULE)"]
+    lines += [f"  PERS tooldata {t} := {_TOOLDATA};" for t in dict.fromkeys(tools) if t.lower() not in _PREDEFINED_CELL]
+    lines += [f"  PERS wobjdata {w} := {_WOBJDATA};" for w in dict.fromkeys(wobjs) if w.lower() not in _PREDEFINED_CELL]
+    return "\n".join(lines + ["ENDMODULE", ""])
+
+
+def cell_main_module(calls, name: str = "FswCellMain") -> str:
+    """The cell's main program: a main that calls the given entry routines in turn."""
+    body = "".join(f"    {c};\n" for c in calls)
+    return f"MODULE {name}\n  PROC main()\n{body}  ENDPROC\nENDMODULE\n"
+
+
+def load_cell(modules, target: str = "irc5", tool="tool0", wobj="wobj0", main_calls=None, tools=(), wobjs=()):
+    """One task: the cell's system module (tools and work objects), the (text, filename) modules,
+    and a generated main calling ``main_calls`` (None: one of the modules has main)."""
+    task = []
+    sys_text = cell_system_module((tool, *tools), (wobj, *wobjs))
+    if "PERS" in sys_text:
+        task.append((sys_text, "FswCell.sys"))
+    task += list(modules)
+    if main_calls is not None:
+        task.append((cell_main_module(main_calls), "FswCellMain.mod"))
+    return load_program(task, target=target)
