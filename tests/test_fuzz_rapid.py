@@ -225,13 +225,22 @@ def mutate(text: str, op: str, i: int, j: int) -> str:
     return text[:a] + NAMES[j % len(NAMES)] + text[b:]
 
 
+_GLOBAL_PROC = re.compile(r"^[ \t]*PROC[ \t]+([A-Za-z]\w*)[ \t]*\(\)", re.M)
+
+
+def _entry(text: str) -> str:
+    """main, else the module's one global PROC (a generated module's entry routine: the rest is LOCAL)."""
+    names = _GLOBAL_PROC.findall(text)
+    return "main" if any(n.lower() == "main" for n in names) or len(names) != 1 else names[0]
+
+
 def run_module(text: str, filename: str) -> str:
     """'load' | 'runtime' | 'ok'; any exception other than the RAPID errors propagates."""
     try:
         prog = load_program(text, filename)
         vc = VirtualController(prog, signals={"aiFswForce": "ai"}, hooks=Hooks(analog_input=lambda s, t: 3.7),
                                max_time_s=2.0, max_statements_without_wait=50_000)
-        vc.run()
+        vc.run(_entry(text))
         return "ok"
     except RapidSyntaxError as exc:  # also RapidSemanticError, UnsupportedConstruct
         text_ = str(exc)
