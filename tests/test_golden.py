@@ -66,7 +66,7 @@ def test_rapidchecker_accepts_every_module(tmp_path):
 def test_module_name_is_file_name_and_only_the_entry_routine_is_global():
     for path in JOBS:
         job = load_job(path)
-        text = (DEFAULT_OUT / f"{path.stem}.mod").read_text()
+        text = (RAPID_OUT / f"{path.stem}.mod").read_text()
         assert re.search(rf"^MODULE {path.stem}$", text, re.M)
         code = "\n".join(ln.split("!")[0] for ln in text.splitlines())
         globals_ = re.findall(r"^  (?:PROC|FUNC \w+|TRAP|VAR \w+|CONST \w+|PERS \w+) (\w+)", code, re.M)
@@ -78,7 +78,7 @@ def test_module_name_is_file_name_and_only_the_entry_routine_is_global():
 def test_plain_rapidchecker_refuses_local_routines(tmp_path):
     """The defect tests/rapidcheck.py patches: rapidchecker 0.1.5 refuses `LOCAL PROC` (valid RAPID).
     When this fails, rapidchecker has learned it and the patch can go."""
-    r = _rapidchecker([DEFAULT_OUT / "fig7_constant.mod"], tmp_path, patched=False)
+    r = _rapidchecker([RAPID_OUT / "fig7_constant.mod"], tmp_path, patched=False)
     assert r.returncode == 1 and "LOCAL" in r.stdout, r.stdout
 
 
