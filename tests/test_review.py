@@ -150,7 +150,7 @@ def test_reference_change_changes_the_module(review_json, tmp_path, capsys):
     assert e["changed_keys"] == ["reference.durations_s", "reference.kind", "reference.level_kN",
                                  "reference.levels_kN"]
     assert e["module_changed"] is True
-    assert "-  CONST num REF_LEVEL := 3.7;  ! reference force, kN" in e["module_diff"]
+    assert "-  LOCAL CONST num REF_LEVEL := 3.7;  ! reference force, kN" in e["module_diff"]
     assert e["design"]["before"] == e["design"]["after"]
     assert "design unchanged" not in e["verdict"] and e["verify"] == "ok"
     # the step's settling time: simulate --json's steps[] of the new job
@@ -167,7 +167,7 @@ def test_gain_change_design_and_metric_deltas(review_json, tmp_path, capsys):
     e = by_name(review_json[1])["gain"]
     assert e["changed_keys"] == ["design.zeta"]
     assert e["module_changed"] is True
-    assert any(line.startswith("+  CONST num G1 := ") for line in e["module_diff"])
+    assert any(line.startswith("+  LOCAL CONST num G1 := ") for line in e["module_diff"])
     sim_b, des_b, rob_b = independent(tmp_path, capsys, BEFORE["gain"], "before")
     sim_a, des_a, rob_a = independent(tmp_path, capsys, AFTER["gain"], "after")
     assert des_a["gains"] != des_b["gains"]
@@ -394,5 +394,5 @@ def test_two_modules(project, tmp_path, capsys):
         rc, out, _ = run(capsys, "review", str(old), "rapid_out/ref.mod", "--json")
     assert rc == 0
     (e,) = json.loads(out)["jobs"]
-    assert e["module_changed"] and "-  CONST num REF_LEVEL := 3.7;  ! reference force, kN" in e["module_diff"]
+    assert e["module_changed"] and "-  LOCAL CONST num REF_LEVEL := 3.7;  ! reference force, kN" in e["module_diff"]
     assert e["verify"] == "ok" and e["design"]["before"] is None and "same job file" in e["errors"]["before"]
