@@ -214,15 +214,7 @@ def module_of(job_path: str, modules: dict[str, str]) -> str | None:
 
 
 # --------------------------------------------------------------------------- one side of a job
-@contextlib.contextmanager
-def _cwd(path: Path):
-    """Job labels (module headers, messages) are relative to the working directory: the project's root."""
-    old = Path.cwd()
-    os.chdir(path)
-    try:
-        yield
-    finally:
-        os.chdir(old)
+_cwd = contextlib.chdir  # the job labels are relative to the working directory: the project's root
 
 
 def _flat(job) -> dict[str, object]:

@@ -52,14 +52,7 @@ AFTER = {"gain": job("gain", "FswGain", design__zeta=0.8),
                     reference__levels_kN=[3.7, 3.9], reference__durations_s=[2.0, 10.0])}
 
 
-@contextlib.contextmanager
-def cwd(path: Path):
-    old = Path.cwd()
-    os.chdir(path)
-    try:
-        yield
-    finally:
-        os.chdir(old)
+cwd = contextlib.chdir
 
 
 def git(repo: Path, *args: str) -> str:

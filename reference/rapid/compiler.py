@@ -597,12 +597,7 @@ class Compiler:
         ctx.in_handler = False
         hglobals = sorted(ctx.globals_assigned | {"_errno", "_nst"})
         ctx.globals_assigned = saved | (ctx.globals_assigned - {"_errno"})
-        body.emit(1, "def _h(_e):", r.error_line)
-        body.emit(2, "global " + ", ".join(hglobals), r.error_line)
-        nl = sorted(ctx.handler_assigned)
-        if nl:
-            body.emit(2, "nonlocal " + ", ".join(nl), r.error_line)
-        body.extend(h)
+        self._emit_handler_function(ctx, body, "def _h(_e):", hglobals, h, r.error_line)
 
     def _compile_undo(self, ctx, r: A.Routine, body: Emitter):
         """The UNDO handler as a nested function ``_undo`` (like the ERROR handler's ``_h``): its
@@ -616,11 +611,16 @@ class Compiler:
         ctx.in_handler = ctx.in_undo = False
         hglobals = sorted(ctx.globals_assigned | {"_nst"})
         ctx.globals_assigned = saved | ctx.globals_assigned
-        body.emit(1, "def _undo():", r.undo_line)
-        body.emit(2, "global " + ", ".join(hglobals), r.undo_line)
+        self._emit_handler_function(ctx, body, "def _undo():", hglobals, h, r.undo_line)
+
+    @staticmethod
+    def _emit_handler_function(ctx, body: Emitter, header: str, hglobals, h: Emitter, line) -> None:
+        """A handler's nested function: its header, the globals and the routine's locals it assigns, its body."""
+        body.emit(1, header, line)
+        body.emit(2, "global " + ", ".join(hglobals), line)
         nl = sorted(ctx.handler_assigned)
         if nl:
-            body.emit(2, "nonlocal " + ", ".join(nl), r.undo_line)
+            body.emit(2, "nonlocal " + ", ".join(nl), line)
         body.extend(h)
 
     # ------------------------------------------------------------ pre-pass
