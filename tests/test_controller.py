@@ -38,6 +38,8 @@ import math
 
 import numpy as np
 import pytest
+
+from fswgen.reference.f32 import f32_down, f32_up
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.signal import lfilter
@@ -339,11 +341,11 @@ def test_depth_within_limits_and_rate_and_anti_windup(precision, scenario):
     limited = col(samples, "limited")
     if precision == "float32":
         q = lambda x: float(F32(x))  # noqa: E731
-        lo, hi = q(params.depth_min_mm), q(params.depth_max_mm)
+        # the limits become float32 literals rounded inward (issue 9): within one ulp, never outside
+        lo, hi = f32_up(params.depth_min_mm), f32_down(params.depth_max_mm)
         d_start = q(params.initial_depth_mm)
-        # a limit literal read as float32 moves by at most half an ulp
-        assert abs(lo - params.depth_min_mm) <= ULP32_AT_4P8 / 2
-        assert abs(hi - params.depth_max_mm) <= ULP32_AT_4P8 / 2
+        assert params.depth_min_mm <= lo <= params.depth_min_mm + ULP32_AT_4P8
+        assert params.depth_max_mm - ULP32_AT_4P8 <= hi <= params.depth_max_mm
         rate_tol = 2 * ULP32_AT_4P8
     else:
         lo, hi, d_start = params.depth_min_mm, params.depth_max_mm, params.initial_depth_mm
