@@ -27,7 +27,7 @@ from fswgen import __version__, project
 from fswgen.job import Job, JobError
 from fswgen.job.checks import check_log_file
 from fswgen.project import templates_dir
-from fswgen.codegen.rapid_format import (
+from fswgen.rapid_format import (
     MAX_STRING,
     TARGETS,
     DuplicateNameError,

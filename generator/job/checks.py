@@ -40,7 +40,7 @@ def _numbers(path, where, value, *, positive=False, min_len=1):
 def _num32(path, where, x) -> float:
     """x as a float, if the module can write it as a num literal that reads back as float32(x)
     (not beyond float32, not a float32 subnormal a controller may flush to zero); else JobError."""
-    from fswgen.codegen.rapid_format import RapidFormatError, rapid_num
+    from fswgen.rapid_format import RapidFormatError, rapid_num
 
     try:
         rapid_num(float(x))
@@ -59,7 +59,7 @@ def _envelope(job: Job, check, *args) -> None:
 
 def _check_names(job: Job) -> None:
     """The module name (the file's stem) and the entry routine: RAPID identifiers for the target."""
-    from fswgen.codegen.rapid_format import RapidFormatError, check_identifier
+    from fswgen.rapid_format import RapidFormatError, check_identifier
 
     target = job["job"]["target"]
     checks = [("job file name", job.module_name, "the module is named after the job file")]
@@ -92,7 +92,7 @@ def check_log_file(job: Job) -> None:
 
 def _check_texts(job: Job) -> None:
     """The job's strings that land in the module: printable ASCII, bounded, and (the log file) a plain name."""
-    from fswgen.codegen.rapid_format import MAX_STRING, RapidFormatError, check_identifier
+    from fswgen.rapid_format import MAX_STRING, RapidFormatError, check_identifier
 
     path, rob = job.path, job["robot"]
     texts = [("job.name", job.name), ("job.description", job.description)]

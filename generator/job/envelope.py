@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from fswgen.codegen.rapid_format import MAX_STRING, PREDEFINED, RapidFormatError, check_identifier
+from fswgen.rapid_format import MAX_STRING, PREDEFINED, RapidFormatError, check_identifier
 from fswgen.reference import module_contract as contract
 from fswgen.reference import paper
 

@@ -1,4 +1,4 @@
-"""The number formatter, string escaping and identifier checks of generator/codegen/rapid_format.py."""
+"""The number formatter, string escaping and identifier checks of generator/rapid_format.py."""
 
 import re
 from decimal import Decimal
@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fswgen.codegen.rapid_format import (
+from fswgen.rapid_format import (
     DuplicateNameError,
     RapidFormatError,
     check_identifier,

@@ -9,6 +9,9 @@
   predefined type or routine.
 * :func:`rapid_string`: a string literal with ``""`` and ``\\\\`` escapes, at
   most 80 characters, printable ASCII only.
+
+A base module (beside fswgen.files): the job's load checks and the renderer both hold names and numbers to
+these rules, so it sits below both.
 """
 
 from __future__ import annotations
