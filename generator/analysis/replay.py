@@ -124,8 +124,7 @@ def provenance_problem(prov: dict) -> str | None:
 def replay(log_path, job_path, *, ignore_provenance: bool = False) -> dict:
     log = read_weld_log(log_path)
     job = load_job(job_path)
-    if job.kind != "weld":
-        raise JobError(job.path, "job.kind", f"replay needs a weld job, got {job.kind!r}")
+    job.require_force_controller("replay")
     params = job.controller_params()
     reference = job.reference_signal()
     compared = [c for c in WELD_COLUMNS if c in log.columns and c not in NOT_COMPARED]

@@ -140,8 +140,7 @@ def _stopped(model, v, w_rpm, nd_plant, hypothesis, r0, r1) -> dict:
 
 def robustness(job_path=None) -> dict:
     job = load_job(job_path or DEFAULT_JOB)
-    if job.kind != "weld":
-        raise JobError(job.path, "job.kind", f"robustness needs a weld job, got {job.kind!r}")
+    job.require_force_controller("robustness")
     m = job.dynamic_model()
     nd = m.nd
     from fswgen.reference.loop_analysis import LoopPlant, spectral_radius
@@ -306,7 +305,7 @@ def robust_report(job, rho_max: float | None = None, exclude: dict[int, str] | N
     ng = noise_gains(loop_of(job, gains), nominal_plant(job, job.plant_hypothesis))
     d0 = job.initial_depth_mm
     step_mm = sigma * ng["du"] / job.process_factor() / (gamma * d0 ** (gamma - 1.0))
-    rate = job.limits.depth_rate_mm_s * job.T_s
+    rate = job.depth_step_per_sample_mm
     noise = {"noise_std_kN": sigma, "filtered_noise_std_N": 1000.0 * sigma * ng["f"], "depth_step_std_mm": step_mm,
              "rate_limit_mm_per_sample": rate, "at_depth_mm": d0, "warning": step_mm > rate}
     found = robust_search(job.dynamic_model(), *job.filter_constants(), rho_max, options)

@@ -54,8 +54,7 @@ def cmd_design(args) -> int:
 
     exclude, rho_max, gain_factor = robust_args(args)
     job = load_job(args.job or DEFAULT_JOB)
-    if job.kind != "weld":
-        raise JobError(job.path, "job.kind", f"design needs a weld job, got {job.kind!r}")
+    job.require_force_controller("design")
     rep = design_report(job)
     if args.robust:
         from fswgen.analysis.robustness import robust_report

@@ -168,7 +168,7 @@ def cmd_run(args) -> int:
     if args.trace and run is not None:
         _write_run_trace(Path(args.trace), run)
     if args.plot:
-        if job is not None and job.kind == "weld" and job.log_file in result.files:
+        if job is not None and job.module_kind.force_controller and job.log_file in result.files:
             _plot_log(result, job, Path(args.plot), path)
         else:
             print("fswgen: --plot: nothing plotted (it plots a weld module's log; for step tests see"

@@ -1,4 +1,4 @@
-"""Job files: one TOML file = one weld. Load, validate, resolve.
+"""Job files: one TOML file = one module (a weld, a step test). Load, validate, resolve.
 
 Every key is declared in SCHEMA (fswgen.job.schema) with its type, unit (in the name), default and
 allowed range, so the job-file reference (fswgen.job.reference_doc) and the validator
@@ -9,10 +9,11 @@ one line. A loaded Job (fswgen.job.job) hands out every value the other modules 
 from __future__ import annotations
 
 from fswgen.job.schema import (
-    DEFAULT_FORCE_MODEL_FACTOR, FLT32_MAX, FLT32_MIN_NORMAL, KB1_MIN, KIND_DEFAULTS, KIND_SECTIONS,
-    KIND_UNUSED_KEYS, MODEL_FILE_KEYS, OPTIONAL_BY_KIND, REFERENCE_KEYS, REFERENCE_OPTIONAL, REQUIRED,
-    SAFE_DEPTH_MAX_MM, SAFE_DEPTH_MIN_MM, SAFE_DEPTH_RATE_MM_S, SCHEMA, SIMULATION_SECTIONS, F, Field, I, JobError, S,
+    COMMON_SCHEMA, DEFAULT_FORCE_MODEL_FACTOR, FLT32_MAX, FLT32_MIN_NORMAL, KB1_MIN, MODEL_FILE_KEYS, REFERENCE_KEYS,
+    REFERENCE_OPTIONAL, REQUIRED, SAFE_DEPTH_MAX_MM, SAFE_DEPTH_MIN_MM, SAFE_DEPTH_RATE_MM_S, SCHEMA, F, Field, I,
+    JobError, S,
 )
+from fswgen.job.kind_registry import kind_names, module_kind, module_kinds
 from fswgen.job.job import Guards, Job, Limits, RobotPath
 from fswgen.job.checks import force_range_kN, reference_values
 from fswgen.job.load import find_job, load_job, shipped_jobs, validate
@@ -20,9 +21,9 @@ from fswgen.job.reference_doc import schema_markdown
 from fswgen.project import JOBS_DIR
 
 __all__ = [
-    "DEFAULT_FORCE_MODEL_FACTOR", "FLT32_MAX", "FLT32_MIN_NORMAL", "JOBS_DIR", "KB1_MIN", "KIND_DEFAULTS",
-    "KIND_SECTIONS", "KIND_UNUSED_KEYS", "MODEL_FILE_KEYS", "OPTIONAL_BY_KIND", "REFERENCE_KEYS",
-    "REFERENCE_OPTIONAL", "REQUIRED", "SAFE_DEPTH_MAX_MM", "SAFE_DEPTH_MIN_MM", "SAFE_DEPTH_RATE_MM_S", "SCHEMA",
-    "SIMULATION_SECTIONS", "F", "Field", "Guards", "I", "Job", "JobError", "Limits", "RobotPath", "S",
-    "find_job", "force_range_kN", "load_job", "reference_values", "schema_markdown", "shipped_jobs", "validate",
+    "COMMON_SCHEMA", "DEFAULT_FORCE_MODEL_FACTOR", "FLT32_MAX", "FLT32_MIN_NORMAL", "JOBS_DIR", "KB1_MIN",
+    "MODEL_FILE_KEYS", "REFERENCE_KEYS", "REFERENCE_OPTIONAL", "REQUIRED", "SAFE_DEPTH_MAX_MM", "SAFE_DEPTH_MIN_MM",
+    "SAFE_DEPTH_RATE_MM_S", "SCHEMA", "F", "Field", "Guards", "I", "Job", "JobError", "Limits", "RobotPath", "S",
+    "find_job", "force_range_kN", "kind_names", "load_job", "module_kind", "module_kinds", "reference_values",
+    "schema_markdown", "shipped_jobs", "validate",
 ]

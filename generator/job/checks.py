@@ -23,7 +23,7 @@ def _show(value) -> str:
     return f"{type(value).__name__} {value!r}"[:60]
 
 
-def _numbers(path, where, value, *, positive=False, min_len=1):
+def check_numbers(path, where, value, *, positive=False, min_len=1):
     """The numbers of an array key; each must be one the robot's float32 num holds (0 or a normal float32)."""
     if len(value) < min_len:
         raise JobError(path, where, f"needs at least {min_len} value(s)")
@@ -49,7 +49,7 @@ def _num32(path, where, x) -> float:
     return float(x)
 
 
-def _envelope(job: Job, check, *args) -> None:
+def check_envelope(job: Job, check, *args) -> None:
     """Run one of generator/job/envelope.py's checks; a breach is a JobError naming the file, key and rule."""
     try:
         check(job, *args)
@@ -122,7 +122,7 @@ def _check_texts(job: Job) -> None:
                        else msg) from None
 
 
-def _check_module_numbers(job: Job) -> None:
+def _check_modulecheck_numbers(job: Job) -> None:
     """The numbers a weld module derives from the job (controller constants, reference constants, step
     boundaries) must each be written as a num literal that reads back as the same float32."""
     path, ref = job.path, job["reference"]
@@ -144,8 +144,10 @@ def _check_guards(job: Job) -> None:
         raise JobError(path, "guards.force_abort_kN",
                        f"must lie in (guards.sensor_min_kN, guards.sensor_max_kN] = ({g['sensor_min_kN']:g}, {g['sensor_max_kN']:g}],"
                        f" got {g['force_abort_kN']:g}")
-    if job.kind == "weld" and g["late_sample_s"] >= job["model"]["T_s"]:
-        raise JobError(path, "guards.late_sample_s", f"must be below the sample period model.T_s ({job['model']['T_s']:g} s)")
+    late = g.get("late_sample_s")  # a kind without the late-sample guard has no such key
+    if late is not None and late >= job.T_s:
+        kind = job.module_kind
+        raise JobError(path, "guards.late_sample_s", f"must be below the sample period {kind.period_key} ({job.T_s:g} s)")
 
 
 # confdata (ABB RAPID reference, confdata; the quadrant ranges recalled, unverified): cf1, cf4, cf6 are the
@@ -166,7 +168,7 @@ def _fmt_int(c: int) -> str:
 def _check_robot(job: Job) -> None:
     path, rob = job.path, job["robot"]
     for key, n in (("start_mm", 3), ("end_mm", 3), ("orient_quat", 4), ("robconf", 4)):
-        vals = _numbers(path, f"robot.{key}", rob[key])
+        vals = check_numbers(path, f"robot.{key}", rob[key])
         if len(vals) != n:
             raise JobError(path, f"robot.{key}", f"needs {n} values, got {len(vals)}")
     for i, (c, (lo, hi, what)) in enumerate(zip(rob["robconf"], ROBCONF_RANGES)):
@@ -186,23 +188,6 @@ def _check_robot(job: Job) -> None:
         raise JobError(path, "robot.force_scale_kN_per_V", "must not be 0")
 
 
-def _check_steptest(job: Job) -> None:
-    path, st, lim = job.path, job["steptest"], job["limits"]
-    levels = _numbers(path, "steptest.depth_levels_mm", st["depth_levels_mm"])
-    durations = _numbers(path, "steptest.durations_s", st["durations_s"], positive=True)
-    if len(levels) != len(durations):
-        raise JobError(path, "steptest.durations_s", f"has {len(durations)} values, depth_levels_mm has {len(levels)}")
-    for i, d in enumerate(levels):
-        if not lim["depth_min_mm"] <= d <= lim["depth_max_mm"]:
-            raise JobError(path, f"steptest.depth_levels_mm[{i}]",
-                           f"{d:g} is outside the depth limits [{lim['depth_min_mm']:g}, {lim['depth_max_mm']:g}]")
-    rob = job["robot"]
-    seconds = math.dist(rob["start_mm"], rob["end_mm"]) / job["process"]["v_mm_s"]
-    if seconds < sum(durations):
-        raise JobError(path, "robot.end_mm", f"the traverse lasts {seconds:.4g} s, shorter than the step sequence"
-                       f" ({sum(durations):g} s)")
-
-
 def _check_cross(job: Job) -> None:
     path = job.path
     lim = job["limits"]
@@ -210,22 +195,23 @@ def _check_cross(job: Job) -> None:
         raise JobError(path, "limits.depth_min_mm", f"must be below limits.depth_max_mm ({lim['depth_max_mm']:g})")
     _check_texts(job)
     _check_robot(job)
-    _envelope(job, env.check_cell)
+    check_envelope(job, env.check_cell)
     _check_guards(job)
-    if job.kind == "steptest":
-        _check_steptest(job)
-        d0 = job.initial_depth_mm
-        if not lim["depth_min_mm"] <= d0 <= lim["depth_max_mm"]:
-            raise JobError(path, "process.initial_depth_mm", f"{d0:g} is outside the depth limits [{lim['depth_min_mm']:g}, {lim['depth_max_mm']:g}]")
-        try:
-            forces = steptest_forces(job)
-        except OverflowError:
-            raise JobError(path, "static.gamma", f"d^gamma overflows for gamma = {job['static']['gamma']:g}") from None
-        _envelope(job, env.check_guards, *forces)
-        return
-    d0 = job["process"]["initial_depth_mm"]
-    if not lim["depth_min_mm"] <= d0 <= lim["depth_max_mm"]:
-        raise JobError(path, "process.initial_depth_mm", f"{d0:g} is outside the depth limits [{lim['depth_min_mm']:g}, {lim['depth_max_mm']:g}]")
+    job.module_kind.check(job)
+
+
+def check_depth_in_limits(job: Job, key: str, depth_mm: float) -> None:
+    lim = job["limits"]
+    if not lim["depth_min_mm"] <= depth_mm <= lim["depth_max_mm"]:
+        raise JobError(job.path, key, f"{depth_mm:g} is outside the depth limits"
+                       f" [{lim['depth_min_mm']:g}, {lim['depth_max_mm']:g}]")
+
+
+def check_weld(job: Job) -> None:
+    """A weld's own checks: the plunge depth, [reference], [design], the gain and the controller's numbers, and
+    guards G1-G4 against the reference's forces (fswgen.kinds.weld)."""
+    path, lim = job.path, job["limits"]
+    check_depth_in_limits(job, "process.initial_depth_mm", job["process"]["initial_depth_mm"])
     ref = job["reference"]
     kind = ref["kind"]
     allowed = set(REFERENCE_KEYS[kind]) | set(REFERENCE_OPTIONAL.get(kind, ())) | {"kind"}
@@ -236,12 +222,12 @@ def _check_cross(job: Job) -> None:
         if ref[key] is None:
             raise JobError(path, f"reference.{key}", f"missing (required for kind {kind!r})")
     if kind == "steps":
-        levels = _numbers(path, "reference.levels_kN", ref["levels_kN"], positive=True)
-        durations = _numbers(path, "reference.durations_s", ref["durations_s"], positive=True)
+        levels = check_numbers(path, "reference.levels_kN", ref["levels_kN"], positive=True)
+        durations = check_numbers(path, "reference.durations_s", ref["durations_s"], positive=True)
         if len(levels) != len(durations):
             raise JobError(path, "reference.durations_s", f"has {len(durations)} values, levels_kN has {len(levels)}")
     if kind == "table":
-        _numbers(path, "reference.values_kN", ref["values_kN"], positive=True)
+        check_numbers(path, "reference.values_kN", ref["values_kN"], positive=True)
     if kind in ("sinusoid", "triangle") and ref["amplitude_kN"] >= ref["mean_kN"]:
         raise JobError(path, "reference.amplitude_kN", "must be below reference.mean_kN (force stays positive)")
     des = job["design"]
@@ -254,7 +240,7 @@ def _check_cross(job: Job) -> None:
         for i, p in enumerate(poles):
             if not isinstance(p, list) or len(p) != 2:
                 raise JobError(path, f"design.poles[{i}]", "must be [re, im]")
-            _numbers(path, f"design.poles[{i}]", p)
+            check_numbers(path, f"design.poles[{i}]", p)
     if kind in ("sinusoid", "triangle"):
         nyquist = 0.5 / job["model"]["T_s"]
         if ref["frequency_Hz"] >= nyquist:
@@ -271,9 +257,9 @@ def _check_cross(job: Job) -> None:
         key = "design.poles" if des["poles"] is not None else "design"
         raise JobError(path, key, f"the desired poles cannot be computed: {exc}") from None
     _check_gain(job)
-    _check_module_numbers(job)
+    _check_modulecheck_numbers(job)
     _check_reference_range(job)
-    _envelope(job, env.check_guards, force_range_kN(job), reference_values(job))
+    check_envelope(job, env.check_guards, force_range_kN(job), reference_values(job))
 
 
 def _process_factor(job: Job) -> float:
@@ -321,15 +307,16 @@ def force_range_kN(job: Job) -> tuple[float, float]:
     return (_steady_force_kN(job, lim["depth_min_mm"]) / factor, _steady_force_kN(job, lim["depth_max_mm"]) * factor)
 
 
-def steptest_forces(job: Job) -> tuple[tuple[float, float], list[tuple[str, float]]]:
-    """A step test's forces for guards G1-G3: the range its depths give ([F(shallowest) / factor,
-    F(deepest) * factor], the process up to limits.force_model_factor from its model, as for a weld) and
-    (key, F(d)) of the plunge depth and every depth level, the forces the test is meant to reach."""
+def model_forces(job: Job, depths: list[tuple[str, float]]) -> tuple[tuple[float, float], list[tuple[str, float]]]:
+    """The forces for guards G1-G3 of a job that commands the depths ``depths`` [(key, mm)] open loop: the range
+    they give ([F(shallowest) / factor, F(deepest) * factor], the process up to limits.force_model_factor from
+    its model, as for a weld) and (key, F(d)) of each, the forces the job is meant to reach."""
     factor = job["limits"]["force_model_factor"] or DEFAULT_FORCE_MODEL_FACTOR
     _check_gain_positive(job)
-    depths = [("process.initial_depth_mm", job.initial_depth_mm)]
-    depths += [(f"steptest.depth_levels_mm[{i}]", d) for i, d in enumerate(job["steptest"]["depth_levels_mm"])]
-    forces = [(key, _steady_force_kN(job, d)) for key, d in depths]
+    try:
+        forces = [(key, _steady_force_kN(job, d)) for key, d in depths]
+    except OverflowError:
+        raise JobError(job.path, "static.gamma", f"d^gamma overflows for gamma = {job['static']['gamma']:g}") from None
     values = [f for _, f in forces]
     return (min(values) / factor, max(values) * factor), forces
 

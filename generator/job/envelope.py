@@ -217,7 +217,7 @@ def tool_tilt_deg(q) -> float:
 # --------------------------------------------------------------------------- the checks
 def check_cell(job) -> None:
     """Rules P, T, S, R, N, L, I on a job whose values passed the schema (both kinds)."""
-    rob, kind = job["robot"], job.kind
+    rob = job["robot"]
     start, end = rob["start_mm"], rob["end_mm"]
     for key, p in (("robot.start_mm", start), ("robot.end_mm", end)):
         for i, c in enumerate(p):
@@ -252,8 +252,8 @@ def check_cell(job) -> None:
     if rob["retract_speed_mm_s"] > RETRACT_ABOVE_PLATE_MAX_MM_S:
         raise EnvelopeError("robot.retract_speed_mm_s", f"{_num(rob['retract_speed_mm_s'])} mm/s is above the"
                             f" cell's {RETRACT_ABOVE_PLATE_MAX_MM_S:g} mm/s above the plate", "S2")
-    period_key = "model.T_s" if kind == "weld" else "steptest.T_s"
-    T_s = sample_period_s(job)
+    period_key = job.module_kind.period_key
+    T_s = job.T_s
     target = job["job"]["target"]
     itimer = ITIMER_MIN_S[target]
     if T_s < itimer.cyclic_s:
@@ -266,26 +266,21 @@ def check_cell(job) -> None:
     if n > SAMPLES_MAX:
         raise EnvelopeError("robot.end_mm", f"the traverse lasts {_num(n)} samples of {_num(T_s)} s:"
                             f" at most {SAMPLES_MAX}", "N1")
-    if kind == "weld":
-        ref = job["reference"]
-        for key in ("levels_kN", "durations_s"):
-            if isinstance(ref[key], list) and len(ref[key]) > SEGMENTS_MAX:
-                raise EnvelopeError(f"reference.{key}", f"{len(ref[key])} segments: at most {SEGMENTS_MAX}", "N2")
-        if isinstance(ref["values_kN"], list) and len(ref["values_kN"]) > TABLE_VALUES_MAX:
-            raise EnvelopeError("reference.values_kN", f"{len(ref['values_kN'])} values: at most {TABLE_VALUES_MAX}", "N3")
-        if job["filter"]["q_ratio"] > Q_RATIO_MAX:
-            raise EnvelopeError("filter.q_ratio", f"{_num(job['filter']['q_ratio'])}: at most {Q_RATIO_MAX:g}", "N4")
-    else:
-        for key in ("depth_levels_mm", "durations_s"):
-            if len(job["steptest"][key]) > SEGMENTS_MAX:
-                raise EnvelopeError(f"steptest.{key}", f"{len(job['steptest'][key])} segments: at most {SEGMENTS_MAX}",
-                                    "N2")
+    job.module_kind.check_envelope(job)
     _check_log_path(job)
     _check_names(job)
 
 
-def sample_period_s(job) -> float:
-    return job.T_s
+def check_weld_cell(job) -> None:
+    """Rules N2-N4 of a weld job: its reference's segments and table values, its filter's Q / R."""
+    ref = job["reference"]
+    for key in ("levels_kN", "durations_s"):
+        if isinstance(ref[key], list) and len(ref[key]) > SEGMENTS_MAX:
+            raise EnvelopeError(f"reference.{key}", f"{len(ref[key])} segments: at most {SEGMENTS_MAX}", "N2")
+    if isinstance(ref["values_kN"], list) and len(ref["values_kN"]) > TABLE_VALUES_MAX:
+        raise EnvelopeError("reference.values_kN", f"{len(ref['values_kN'])} values: at most {TABLE_VALUES_MAX}", "N3")
+    if job["filter"]["q_ratio"] > Q_RATIO_MAX:
+        raise EnvelopeError("filter.q_ratio", f"{_num(job['filter']['q_ratio'])}: at most {Q_RATIO_MAX:g}", "N4")
 
 
 def log_path(job) -> tuple[str, str]:
@@ -338,13 +333,11 @@ def _check_names(job) -> None:
 
 def check_guards(job, force_range_kN: tuple[float, float], reference_values: list[tuple[str, float]]) -> None:
     """Rules G1-G4 of a weld job, G1-G3 of a step test. force_range_kN: a weld's from job.force_range_kN (the depth
-    limits), a step test's from its depth schedule (fswgen.job.checks.steptest_forces); reference_values every
+    limits), a step test's from its depth schedule (fswgen.job.checks.model_forces); reference_values every
     (key, kN) the force is meant to reach: a weld's reference (levels, table values, mean -+ amplitude), a step
     test's model force at each depth level."""
-    g = job["guards"]
-    weld = job.kind == "weld"
-    allow = "the depth limits allow" if weld else "the step test's depths give (its model, /x force_model_factor)"
-    meant = "reference value" if weld else "model force of a depth level"
+    g, kind = job["guards"], job.module_kind
+    allow, meant = kind.force_range_text, kind.force_target_text
     lo, hi = force_range_kN
     offset = job["robot"]["force_offset_kN"]
     smin, smax, abort = g["sensor_min_kN"], g["sensor_max_kN"], g["force_abort_kN"]
@@ -370,9 +363,9 @@ def check_guards(job, force_range_kN: tuple[float, float], reference_values: lis
     if not abort < MACHINE_FORCE_MAX_KN:
         raise EnvelopeError("guards.force_abort_kN", f"{_num(abort)} kN: must be below the machine's"
                             f" {MACHINE_FORCE_MAX_KN:g} kN (the JR3's axial range)", "G3")
-    if not weld:  # a step test plunges open loop: no frozen-sensor guard (G4)
+    if g.get("frozen_samples") is None:  # a kind without the frozen-sensor guard (G4): a step test plunges open loop
         return
-    T_s = job["model"]["T_s"]
+    T_s = job.T_s
     frozen_s = g["frozen_samples"] * T_s
     if frozen_s > FROZEN_TIME_MAX_S * (1.0 + 1e-12):
         raise EnvelopeError("guards.frozen_samples", f"{g['frozen_samples']} samples of {_num(T_s)} s = {frozen_s:.4g} s:"
@@ -417,27 +410,29 @@ class Envelope:
 
 def for_job(job) -> Envelope:
     """The envelope of an accepted job (fswgen.job.load_job has checked it)."""
-    from fswgen.job import force_range_kN
-
     rob, lim = job["robot"], job["limits"]
-    T_s = sample_period_s(job)
+    T_s = job.T_s
     itimer = ITIMER_MIN_S[job["job"]["target"]]
-    weld = {}
-    if job.kind == "weld":
-        g = job["guards"]
-        lo, hi = force_range_kN(job)
-        weld = dict(force_min_kN=lo, force_max_kN=hi, sensor_min_kN=g["sensor_min_kN"], sensor_max_kN=g["sensor_max_kN"],
-                    force_abort_kN=g["force_abort_kN"], frozen_samples=g["frozen_samples"],
-                    frozen_time_s=g["frozen_samples"] * T_s)
     return Envelope(
         kind=job.kind, target=job["job"]["target"], T_s=T_s,
         itimer_cyclic_min_s=itimer.cyclic_s, itimer_single_min_s=itimer.single_s,
         depth_min_mm=lim["depth_min_mm"], depth_max_mm=lim["depth_max_mm"], depth_rate_mm_s=lim["depth_rate_mm_s"],
-        depth_step_max_mm=lim["depth_rate_mm_s"] * T_s,
+        depth_step_max_mm=job.depth_step_per_sample_mm,
         plate_z_mm=float(rob["start_mm"][2]), into_plate=INTO_PLATE, below_plate_max_mm=lim["depth_max_mm"],
         start_mm=tuple(float(c) for c in rob["start_mm"]), end_mm=tuple(float(c) for c in rob["end_mm"]),
         path_length_mm=math.dist(rob["start_mm"], rob["end_mm"]), approach_height_mm=rob["approach_height_mm"],
         plunge_speed_max_mm_s=lim["depth_rate_mm_s"], retract_in_plate_speed_max_mm_s=lim["depth_rate_mm_s"],
         retract_above_plate_speed_max_mm_s=RETRACT_ABOVE_PLATE_MAX_MM_S, samples_max=SAMPLES_MAX,
-        machine_force_max_kN=MACHINE_FORCE_MAX_KN, **weld,
+        machine_force_max_kN=MACHINE_FORCE_MAX_KN, **job.module_kind.envelope_bounds(job),
     )
+
+
+def weld_bounds(job) -> dict:
+    """The weld's fields of Envelope: the force range the depth limits allow, the guards, the frozen-sensor time."""
+    from fswgen.job import force_range_kN
+
+    g = job["guards"]
+    lo, hi = force_range_kN(job)
+    return dict(force_min_kN=lo, force_max_kN=hi, sensor_min_kN=g["sensor_min_kN"], sensor_max_kN=g["sensor_max_kN"],
+                force_abort_kN=g["force_abort_kN"], frozen_samples=g["frozen_samples"],
+                frozen_time_s=g["frozen_samples"] * job.T_s)

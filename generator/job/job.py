@@ -14,13 +14,20 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from fswgen.job.schema import SIMULATION_SECTIONS, JobError, shown_job_path
+from fswgen.job.kind_registry import module_kind
+from fswgen.job.schema import JobError, shown_job_path
 from fswgen.reference import module_contract as contract
 from fswgen.reference.design import Design, DesignError, PoleSpec, design
 from fswgen.reference.model import DynamicModel, StaticModel
 
 #: [plant] keys that set up a run rather than the simulated process (Job.plant_config leaves them out)
 _PLANT_RUN_KEYS = ("seconds", "seed", "hypothesis")
+
+#: the longest a traverse segment lasts, s. Whether ClearPath in the guard's TRAP ends the interrupted
+#: MoveL or lets it resume toward its target after StartMove is not documented (docs/robot.md); the
+#: entry routine tests the fault between segments, so under either reading the tool leaves the weld
+#: path within one segment of the fault.
+TRAVERSE_SEGMENT_S = 1.0
 
 
 @dataclass(frozen=True)
@@ -98,7 +105,7 @@ class Job:
         given = self.sections["robot"]["entry"]
         if given is not None:
             return given
-        return contract.ENTRY_PREFIX[self.kind] + self.module_name
+        return self.module_kind.entry_prefix + self.module_name
 
     @property
     def standalone(self) -> bool:
@@ -107,7 +114,30 @@ class Job:
 
     @property
     def kind(self) -> str:
+        """job.kind, the name of the module kind (the log's ``# kind=`` line)."""
         return self.sections["job"]["kind"]
+
+    @property
+    def module_kind(self):
+        """The object that owns what this kind of module does differently (fswgen.kinds.base.ModuleKind)."""
+        return module_kind(self.kind)
+
+    @property
+    def kind_section(self) -> dict[str, Any]:
+        """The section the job's kind declares itself (ModuleKind.own_schema), for the kind's own module to read;
+        JobError for a kind without one."""
+        own = list(self.module_kind.own_schema)
+        if len(own) != 1:
+            raise JobError(self.path, "job.kind", f"kind {self.kind!r} declares {len(own)} sections of its own, not 1")
+        return self[own[0]]
+
+    def require_force_controller(self, command: str) -> None:
+        """JobError unless the job's module closes the force loop (design, robustness, replay need one)."""
+        if not self.module_kind.force_controller:
+            from fswgen.job.kind_registry import module_kinds
+
+            names = " or ".join(n for n, k in module_kinds().items() if k.force_controller)
+            raise JobError(self.path, "job.kind", f"{command} needs a {names} job, got {self.kind!r}")
 
     def __getitem__(self, section: str) -> dict[str, Any]:
         try:
@@ -182,9 +212,10 @@ class Job:
         return {s: {k: v for k, v in sec.items() if v is not None} for s, sec in self.sections.items()}
 
     def resolved_hash(self, simulation: bool = False) -> str:
-        """The module's hash: the resolved sections the generated code depends on (not SIMULATION_SECTIONS);
+        """The module's hash: the resolved sections the generated code depends on (not the kind's
+        simulation_sections);
         with simulation=True the hash of those sections, the simulated process the module is checked against."""
-        sim = SIMULATION_SECTIONS[self.kind]
+        sim = self.module_kind.simulation_sections
         part = {s: sec for s, sec in self.resolved().items() if (s in sim) == simulation}
         text = json.dumps(part, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
@@ -216,8 +247,14 @@ class Job:
     # ------------------------------------------------------------------ the process and the period
     @property
     def T_s(self) -> float:
-        """The module's sample period: model.T_s of a weld, steptest.T_s of a step test."""
-        return self["steptest"]["T_s"] if self.kind == "steptest" else self["model"]["T_s"]
+        """The module's sample period (its kind's period_key: model.T_s of a weld, steptest.T_s of a step test)."""
+        return self.module_kind.sample_period_s(self)
+
+    @property
+    def depth_step_per_sample_mm(self) -> float:
+        """The largest depth change in one sample, limits.depth_rate_mm_s * T_s (float64; the module's DD_MAX is
+        it rounded down to float32, fswgen.reference.tracking_controller.rate_limit_per_sample_mm)."""
+        return self["limits"]["depth_rate_mm_s"] * self.T_s
 
     @property
     def v_mm_s(self) -> float:
@@ -229,11 +266,10 @@ class Job:
 
     @property
     def initial_depth_mm(self) -> float:
-        """D0, the plunge depth before the traverse; a step test's defaults to its first segment's depth."""
+        """D0, the plunge depth before the traverse; unset where the kind allows it, the kind's default (a step
+        test's first segment's depth)."""
         d0 = self["process"]["initial_depth_mm"]
-        if self.kind == "steptest" and d0 is None:
-            return self["steptest"]["depth_levels_mm"][0]
-        return d0
+        return self.module_kind.default_initial_depth_mm(self) if d0 is None else d0
 
     @property
     def limits(self) -> Limits:
@@ -258,6 +294,11 @@ class Job:
     def traverse_s(self) -> float:
         """How long the traverse from robot.start_mm to robot.end_mm takes at v."""
         return self.robot_path.length_mm / self.v_mm_s
+
+    @property
+    def traverse_segments(self) -> int:
+        """TRAV_N: the fewest equal segments of at most TRAVERSE_SEGMENT_S the module walks the traverse in."""
+        return max(1, math.ceil(self.traverse_s / TRAVERSE_SEGMENT_S - 1e-9))
 
     @property
     def plunge_speed_mm_s(self) -> float:

@@ -10,9 +10,9 @@ from typing import Any
 from fswgen.files import InputFileError, read_input_text
 from fswgen.job.checks import _check_cross, _check_names, _show
 from fswgen.job.job import Job
+from fswgen.job.kind_registry import kind_names, module_kind
 from fswgen.job.schema import (
-    FLT32_MAX, FLT32_MIN_NORMAL, KIND_DEFAULTS, KIND_SECTIONS, KIND_UNUSED_KEYS, MODEL_FILE_KEYS, OPTIONAL_BY_KIND,
-    REQUIRED, SCHEMA, Field, JobError, shown_job_path,
+    FLT32_MAX, FLT32_MIN_NORMAL, MODEL_FILE_KEYS, REQUIRED, SCHEMA, Field, JobError, shown_job_path,
 )
 from fswgen.project import JOBS_DIR, find_project
 
@@ -96,27 +96,25 @@ def _merge_model_file(raw: dict, path: Path) -> dict:
 def validate(raw: dict, path: Path | str = "<job>") -> Job:
     path = Path(path)
     raw = _merge_model_file(raw, path)
-    kind = _job_kind(raw, path)
+    kind = module_kind(_job_kind(raw, path))
     for section in raw:
         if section not in SCHEMA:
             raise JobError(path, section, f"unknown section (known: {', '.join(SCHEMA)})")
         if not isinstance(raw[section], dict):
             raise JobError(path, section, "must be a table")
-        if section not in KIND_SECTIONS[kind]:
-            raise JobError(path, section, f"not used by a job of kind {kind!r}")
-    optional = OPTIONAL_BY_KIND.get(kind, set())
-    kind_defaults = KIND_DEFAULTS.get(kind, {})
+        if section not in kind.sections:
+            raise JobError(path, section, f"not used by a job of kind {kind.name!r}")
+    optional, kind_defaults, unused = kind.optional_keys, kind.defaults, kind.unused_keys
     sections: dict[str, dict[str, Any]] = {}
     for section, fields in SCHEMA.items():
-        if section not in KIND_SECTIONS[kind]:
+        if section not in kind.sections:
             continue
         given = raw.get(section, {})
-        unused = KIND_UNUSED_KEYS.get(kind, set())
         for key in given:
             if key not in fields:
                 raise JobError(path, f"{section}.{key}", "unknown key")
             if (section, key) in unused:
-                raise JobError(path, f"{section}.{key}", f"not used by a job of kind {kind!r}")
+                raise JobError(path, f"{section}.{key}", f"not used by a job of kind {kind.name!r}")
         out = {}
         for key, spec in fields.items():
             where = f"{section}.{key}"
@@ -143,7 +141,7 @@ def validate(raw: dict, path: Path | str = "<job>") -> Job:
 def _job_kind(raw: dict, path: Path) -> str:
     job = raw.get("job", {})
     kind = job.get("kind", "weld") if isinstance(job, dict) else "weld"
-    choices = SCHEMA["job"]["kind"].choices
+    choices = kind_names()
     if kind not in choices:
         raise JobError(path, "job.kind", f"must be one of {', '.join(choices)}; got {kind!r}")
     return kind

@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
-from fswgen.job.schema import KIND_SECTIONS, KIND_UNUSED_KEYS, REQUIRED, SCHEMA
+from fswgen.job.kind_registry import module_kinds
+from fswgen.job.schema import REQUIRED, SCHEMA
 
 
 def schema_markdown() -> str:
     """The job-file reference table of docs/jobs.md (tests/test_docs.py keeps the two in step)."""
     rows = ["| key | type | default | allowed | meaning |", "|---|---|---|---|---|"]
+    all_kinds = module_kinds()
     for section, fields in SCHEMA.items():
-        kinds = [k for k, secs in KIND_SECTIONS.items() if section in secs]
+        kinds = [k for k in all_kinds.values() if section in k.sections]
         for key, f in fields.items():
             typ = {float: "number", int: "integer", str: "string", bool: "true/false", list: "array"}[f.kind]
             if f.default is REQUIRED:
@@ -30,8 +32,10 @@ def schema_markdown() -> str:
             if f.hi is not None:
                 allowed.append(f"{'<' if f.hi_open else '<='} {f.hi:g}")
             doc = f.doc.replace("|", "/")
-            key_kinds = [k for k in kinds if (section, key) not in KIND_UNUSED_KEYS.get(k, set())]
-            if key_kinds != ["weld", "steptest"] and len(key_kinds) == 1:
-                doc = f"({key_kinds[0]} jobs) {doc}"
+            if (section, key) == ("job", "kind"):
+                doc = "; ".join(f"{k.name}: {k.summary}" for k in all_kinds.values())
+            key_kinds = [k for k in kinds if (section, key) not in k.unused_keys]
+            if len(key_kinds) == 1 and len(all_kinds) > 1:
+                doc = f"({key_kinds[0].name} jobs) {doc}"
             rows.append(f"| `{section}.{key}` | {typ} | {default} | {'; '.join(allowed)} | {doc} |")
     return "\n".join(rows)

@@ -6,11 +6,13 @@ read it, so they cannot drift apart.
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from fswgen.job import envelope as env
+from fswgen.job.kind_registry import kind_names, module_kinds
 from fswgen.project import JOBS_DIR, SHIPPED_LABEL_DIR, shown
 from fswgen.reference import module_contract as contract
 from fswgen.reference import paper
@@ -82,7 +84,8 @@ def S(default=REQUIRED, choices=None, doc=""):
     return Field(str, default, None, None, False, False, choices, doc)
 
 
-SCHEMA: dict[str, dict[str, Field]] = {
+#: the sections a job of any kind may use; a kind adds its own (ModuleKind.own_schema) to SCHEMA
+COMMON_SCHEMA: dict[str, dict[str, Field]] = {
     "job": {
         "name": S(doc="job name, used in the log header: printable ASCII, 1-74 characters"),
         "module": S(None, doc=(
@@ -91,7 +94,8 @@ SCHEMA: dict[str, dict[str, Field]] = {
             " rapid_out/")),
         "description": S("", doc="free text, copied into the module header: printable ASCII, at most 2000 characters"),
         "target": S("irc5", choices=("irc5", "s4c"), doc="robot controller generation"),
-        "kind": S("weld", choices=("weld", "steptest"), doc="weld: force controller; steptest: open-loop depth steps"),
+        # the job-file reference lists each kind's ModuleKind.summary (fswgen.job.reference_doc)
+        "kind": S("weld", choices=kind_names(), doc="the module kind (fswgen.job.kind_registry)"),
     },
     "process": {
         "v_mm_s": F(lo=2.0, hi=3.2, doc="traverse rate (the paper's modelled range)"),
@@ -182,7 +186,7 @@ SCHEMA: dict[str, dict[str, Field]] = {
 # issue 12). Each acts on the scaled force reading y of a sample before it is used; a fault holds
 # the depth, stops the traverse and retracts.
 _MACHINE_WHY = "the machine's force maximum, the JR3's axial range; safety envelope {}"
-SCHEMA["guards"] = {
+COMMON_SCHEMA["guards"] = {
     "sensor_min_kN": F(0.5, lo=0.0, hi=env.MACHINE_FORCE_MAX_KN, lo_open=True,
                        doc="a reading below this is a sensor fault (no weld force is this low; envelope G1)",
                        why="a dead sensor reading 0 must trip it; safety envelope G1"),
@@ -198,7 +202,7 @@ SCHEMA["guards"] = {
     "late_sample_s": F(0.05, lo=0.0, hi=1.0, lo_open=True, doc="a sample that starts this late counts as a trap overrun"),
 }
 
-SCHEMA["robot"] = {
+COMMON_SCHEMA["robot"] = {
     "log_required": Field(bool, True, doc="true: no log file, no weld; false: weld without a log"),
     "force_signal": S(contract.FORCE_SIGNAL_DEFAULT, doc="analog input (AInput) of the axial force sensor (a RAPID identifier)"),
     "force_scale_kN_per_V": F(1.0, doc="force = scale * AInput + offset; must not be 0"),
@@ -233,33 +237,38 @@ SCHEMA["robot"] = {
         " unset or false: no main, the module is loaded beside the cell's main program")),
 }
 
-# Open-loop plunge-depth step test (Fig. 3, Table 1): depth segments at constant v and spindle speed.
-SCHEMA["steptest"] = {
-    "depth_levels_mm": Field(list, [4.191, 4.454, 4.716, 4.454, 4.191], doc="depth of each segment"),
-    "durations_s": Field(list, [10.0, 10.0, 10.0, 10.0, 10.0], doc="duration of each segment"),
-    "T_s": F(0.1, lo=0.0, hi=1.0, lo_open=True, doc="sample period of the log; at least the cyclic ITimer minimum (envelope R1)"),
-}
 
-# Sections each job kind uses; any other section in the file is refused.
-KIND_SECTIONS = {
-    "weld": ("job", "process", "model", "static", "filter", "design", "limits", "reference", "plant", "robot", "guards"),
-    "steptest": ("job", "process", "limits", "robot", "steptest", "model", "static", "plant", "guards"),
-}
-# Keys of a section a job kind does not use (refused when given, left out of the resolved job).
-# The step test plunges open loop: its guards are the sensor range and the force maximum.
-KIND_UNUSED_KEYS = {"steptest": {("guards", "frozen_samples"), ("guards", "late_sample_s")}}
-# Defaults that differ by kind. A step test's [model], [static] and [plant] describe the simulated
-# process the module is run against in the interpreter (eq. 16, eq. 6; hypothesis "filtered"), with
-# the weld jobs' sensor noise (0.12 kN white + 0.04 kN spindle ripple, chosen for Fig. 7).
-KIND_DEFAULTS = {
-    "steptest": {("plant", "noise_std_kN"): 0.12, ("plant", "ripple_amplitude_kN"): 0.04},
-}
-# Sections no generated module depends on: the simulated process `simulate`, `verify` and `run --job` put the
-# module against (a step test's [model] and [static] too). A change there changes no module: the module's hash
-# (header, log `# hash=`) leaves them out; Job.simulation_hash covers them.
-SIMULATION_SECTIONS = {"weld": ("plant",), "steptest": ("model", "static", "plant")}
-# Keys that are required for one kind but optional (None) for another.
-OPTIONAL_BY_KIND = {"steptest": {("process", "initial_depth_mm")}}
+
+class _Schema(Mapping):
+    """SCHEMA: COMMON_SCHEMA, then each registered kind's own sections, merged when first read (which loads the
+    kinds, fswgen.job.kind_registry: no kind is loaded while this module is imported)."""
+
+    def __init__(self, common: dict[str, dict[str, Field]]):
+        self._common, self._merged = common, None
+
+    def _sections(self) -> dict[str, dict[str, Field]]:
+        if self._merged is None:
+            merged = dict(self._common)
+            for kind in module_kinds().values():
+                for section, fields in kind.own_schema.items():
+                    if section in merged:  # pragma: no cover - a kind's definition error
+                        raise RuntimeError(f"kind {kind.name!r} declares section [{section}], which exists")
+                    merged[section] = fields
+            self._merged = merged
+        return self._merged
+
+    def __getitem__(self, section: str) -> dict[str, Field]:
+        return self._sections()[section]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._sections())
+
+    def __len__(self) -> int:
+        return len(self._sections())
+
+
+#: every section of a job file: {section: {key: Field}}
+SCHEMA: Mapping[str, dict[str, Field]] = _Schema(COMMON_SCHEMA)
 
 REFERENCE_KEYS = {
     "constant": ("level_kN",),

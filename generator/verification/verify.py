@@ -27,7 +27,7 @@ from fswgen.files import InputFileError, read_input_text
 from fswgen.analysis.logs import LogError, parse_log
 from fswgen.project import DEFAULTS, find_project, resolve_label, shown, tolerances_file
 from fswgen.codegen.render import (
-    CORR_TOL_MM, TRAVERSE_SEGMENT_S, traverse_segments,
+    CORR_TOL_MM, TRAVERSE_SEGMENT_S,
 )
 from fswgen.job import envelope as safety_envelope
 from fswgen.reference.cell import (
@@ -827,7 +827,7 @@ def _motion_problems(job: Job, run) -> list[str]:
         if off > 1e-3 or not -1e-6 <= along <= 1 + 1e-6:
             out.append(f"traverse segment to {_xyz(q)} mm, not on the weld path from {_xyz(p0)} to {_xyz(p1)}")
             break
-    want_n = traverse_segments(job)
+    want_n = job.traverse_segments
     if len(trav["segments"]) != want_n:
         out.append(f"traverse in {len(trav['segments'])} segments, the job's path takes {want_n}")
     if trav["segment_s"] > TRAVERSE_SEGMENT_S + 1e-6:

@@ -16,7 +16,7 @@ from cli_run import fswgen
 from fswgen import __version__
 from fswgen.cli import main
 from fswgen.job import JOBS_DIR, JobError, load_job, validate
-from fswgen.codegen.render import environment, log_writes, render, steptest_depths_f32
+from fswgen.codegen.render import environment, log_writes, render
 from fswgen.reference.module_contract import LOG_DECIMALS
 from fswgen.reference.tracking_controller import LOG_COLUMNS
 from fswgen.reference.paper import TABLE1
@@ -305,7 +305,7 @@ def test_steptest_module_and_depth_schedule():
     assert consts_of(text)["D0"] == "4.191" and consts_of(text)["DD_MAX"] == "0.049999997"
     assert float(np.float32(0.049999997)) == 13421772 * 2.0**-28 < 0.05
     assert "d := DepthAt(k);" in text and "CorrWrite cd_depth, corr_ofs;" in text
-    d = steptest_depths_f32(job, 520)
+    d = job.step_schedule().depths_f32(520)
     f = np.float32
     assert d[0] == d[99] == f(4.191)
     assert d[100] == f(f(4.191) + f(0.049999997))  # the rate limit ramps the step

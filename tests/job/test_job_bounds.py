@@ -230,11 +230,12 @@ def test_steptest_gamma_overflow_refused():
 
 # --------------------------------------------------------------------------- every scalar number key
 def _float_keys(kind):
-    from fswgen.job import KIND_SECTIONS, KIND_UNUSED_KEYS, SCHEMA, SIMULATION_SECTIONS
+    from fswgen.job import SCHEMA, module_kind
 
-    skip = set(SIMULATION_SECTIONS[kind]) if kind == "weld" else {"plant"}
-    return [(s, k) for s in KIND_SECTIONS[kind] if s not in skip for k, f in SCHEMA[s].items()
-            if f.kind is float and (s, k) not in KIND_UNUSED_KEYS.get(kind, set())]
+    mk = module_kind(kind)
+    skip = set(mk.simulation_sections) if kind == "weld" else {"plant"}
+    return [(s, k) for s in mk.sections if s not in skip for k, f in SCHEMA[s].items()
+            if f.kind is float and (s, k) not in mk.unused_keys]
 
 
 @pytest.mark.parametrize("value", [1e-40, -1e-39, 1e39, -3.5e38], ids=["subnormal", "-subnormal", "inf32", "-inf32"])

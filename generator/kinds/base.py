@@ -1,0 +1,103 @@
+"""ModuleKind: what one kind of generated module (a weld, a step test) does differently from the others.
+
+A kind is one object; a Job holds its kind (Job.module_kind, from fswgen.job.kind_registry), and every layer
+below this one reaches a kind's behaviour through that object, never by importing fswgen.kinds or by asking
+``job.kind == ...``. A subclass sets the class attributes and overrides the hooks its kind needs. Hooks that
+need heavy modules (jinja2 through codegen, the interpreter through verification, scipy through analysis)
+import them inside the method, so that loading a job, which loads its kind, stays light.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from fswgen.reference import module_contract as contract
+
+
+class ModuleKind:
+    """The hooks of a module kind; docs/development.md, "Add a module kind", is the recipe."""
+
+    #: job.kind; also the log's ``# kind=`` line and the key of the contract's tables
+    #: (fswgen.reference.module_contract: LOG_COLUMNS, LOG_KEYS, ENTRY_PREFIX, CONST_DOCS, KIND_FAULTS)
+    name: str = ""
+    #: one line for the job-file reference's row of job.kind
+    summary: str = ""
+    #: the title line of the module's header comment
+    title: str = ""
+    #: the template in templates/ the module is rendered from
+    template: str = ""
+    #: the job sections this kind reads, in the job file's order; any other section is refused at load
+    sections: tuple[str, ...] = ()
+    #: sections only this kind declares: {section: {key: fswgen.job.schema.Field}}, merged into SCHEMA
+    own_schema: dict[str, dict] = {}
+    #: (section, key) of a shared section this kind does not use: refused when given, absent from the Job
+    unused_keys: frozenset[tuple[str, str]] = frozenset()
+    #: {(section, key): value}: defaults that differ from the schema's for this kind
+    defaults: dict[tuple[str, str], Any] = {}
+    #: (section, key) the schema requires that this kind may leave unset (None)
+    optional_keys: frozenset[tuple[str, str]] = frozenset()
+    #: sections no generated module depends on: the simulated process the module is checked against
+    #: (left out of the module's hash, covered by Job.simulation_hash)
+    simulation_sections: tuple[str, ...] = ()
+    #: "section.key" of the sample period (the ITimer's period, envelope rule R1)
+    period_key: str = ""
+    #: the module closes the force loop with the paper's controller: design, robustness and replay apply
+    force_controller: bool = False
+    #: how guard rules G1/G2 and G3 name the forces the job may reach and is meant to reach
+    force_range_text: str = ""
+    force_target_text: str = ""
+
+    # ------------------------------------------------------------------ from the contract
+    @property
+    def log_columns(self) -> tuple[str, ...]:
+        """The log's columns, in order (module_contract.LOG_COLUMNS)."""
+        return contract.LOG_COLUMNS[self.name]
+
+    @property
+    def log_keys(self) -> tuple[str, ...]:
+        """The log's ``# key=value`` keys, in order (module_contract.LOG_KEYS)."""
+        return contract.LOG_KEYS[self.name]
+
+    @property
+    def entry_prefix(self) -> str:
+        """The entry routine's default name is this prefix and the job file's stem (module_contract.ENTRY_PREFIX)."""
+        return contract.ENTRY_PREFIX[self.name]
+
+    # ------------------------------------------------------------------ the job
+    def sample_period_s(self, job) -> float:
+        """The module's sample period, the job's value at period_key."""
+        raise NotImplementedError
+
+    def default_initial_depth_mm(self, job) -> float | None:
+        """The plunge depth when process.initial_depth_mm is unset (only where optional_keys allows it)."""
+        return None
+
+    def check(self, job) -> None:
+        """This kind's load checks, after the checks every job passes; a JobError naming the key."""
+
+    def check_envelope(self, job) -> None:
+        """This kind's safety-envelope rules beyond the cell's (fswgen.job.envelope); an EnvelopeError."""
+
+    def envelope_bounds(self, job) -> dict[str, Any]:
+        """This kind's fields of fswgen.job.envelope.Envelope beyond the cell's (the force guards of a weld)."""
+        return {}
+
+    # ------------------------------------------------------------------ the module
+    def header_lines(self, job) -> list[str]:
+        """Lines the module's header states beyond the job (a weld's robust-design verdict); computed here,
+        above codegen, and handed to the template context."""
+        return []
+
+    def template_context(self, job) -> dict:
+        """The variables the kind's template prints (fswgen.codegen.context builds the shared ones)."""
+        raise NotImplementedError
+
+    def reference_model(self, job, n: int, seed: int | None = None):
+        """What the module must log for n samples on the job's plant: the reference model of this kind."""
+        raise NotImplementedError
+
+    def verify_stages(self):
+        """The verification of a module of this kind (fswgen.verification): today the function verify's single
+        dispatch calls with (program, job, report, seed); the stages of that function once verification is a
+        list of stage objects."""
+        raise NotImplementedError

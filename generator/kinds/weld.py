@@ -1,0 +1,113 @@
+"""The weld: the paper's axial-force controller closing the loop on the robot (eqs. 1-5, 23, 27).
+
+Its module's constants are ``ControllerParams.literals()`` under the same names and its TRAP performs
+``Controller.step`` statement by statement in float32 (fswgen.reference.tracking_controller): the float32
+closed loop is what the module must log, the float64 one what it must stay close to.
+"""
+
+from __future__ import annotations
+
+from fswgen.kinds.base import ModuleKind
+
+
+class Weld(ModuleKind):
+    name = "weld"
+    summary = "force controller"
+    title = "FSW axial-force controller"
+    template = "weld.mod.j2"
+    sections = ("job", "process", "model", "static", "filter", "design", "limits", "reference", "plant", "robot",
+                "guards")
+    simulation_sections = ("plant",)
+    period_key = "model.T_s"
+    force_controller = True
+    force_range_text = "the depth limits allow"
+    force_target_text = "reference value"
+
+    def sample_period_s(self, job) -> float:
+        return job.dynamic_model().T_s
+
+    def check(self, job) -> None:
+        """[reference], [design] and the controller's numbers; guards G1-G4 against the reference's forces."""
+        from fswgen.job.checks import check_weld
+
+        check_weld(job)
+
+    def check_envelope(self, job) -> None:
+        """N2-N4: the reference's segments and table values, the filter's Q / R."""
+        from fswgen.job.envelope import check_weld_cell
+
+        check_weld_cell(job)
+
+    def envelope_bounds(self, job) -> dict:
+        """The force guards' bounds (the depth limits' steady forces, the sensor range, the frozen-sensor time)."""
+        from fswgen.job.envelope import weld_bounds
+
+        return weld_bounds(job)
+
+    def header_lines(self, job) -> list[str]:
+        """The robust verdict: worst rho over the plants of fswgen design --robust, delay margin and Ms."""
+        from fswgen.analysis.robustness import header_lines
+
+        return header_lines(job)
+
+    def template_context(self, job) -> dict:
+        from fswgen import __version__
+        from fswgen.codegen import context as c
+        from fswgen.job import JobError
+        from fswgen.rapid_format import RapidFormatError, rapid_num
+        from fswgen.reference import module_contract as contract
+
+        ctx = c.common_context(job, self.header_lines(job))
+        params = job.controller_params()
+        try:
+            ctx["consts"] = [(name, rapid_num(value)) for name, value in params.literals().items()]
+        except RapidFormatError as exc:
+            raise JobError(job.path, "design", f"a controller constant cannot be written: {exc}") from None
+        nd, preview = params.nd, params.preview_samples
+        ref = job.reference_signal()
+        des = job.design()
+        spec = job.pole_spec()  # the job's, or the robust search's: the header states it
+        desired = {"poles": job.explicit_poles} if spec is None else {
+            "poles": None, "tau_s": spec.tau_s, "wn_rad_s": spec.wn_rad_s, "zeta": spec.zeta}
+        ctx.update(
+            nd=nd,
+            preview=preview,
+            ref=c.reference_context(job, ref),
+            ref_text=c.text(job, "reference", ref.describe()),
+            model=job.dynamic_model(),
+            static=job.static_model(),
+            process_factor=job.process_factor(),
+            gains=des.gains,
+            desired=desired,
+            desired_poles=des.desired_poles,
+            achieved_poles=des.achieved_poles,
+            filt={"R": params.kalman_R_kN2, "Q": params.kalman_Q_kN2, "lam": params.kalman_lambda_per_s},
+        )
+        ctx["const_docs"] = {**contract.CONST_DOCS[self.name], **contract.REFERENCE_CONST_DOCS[ctx["ref"]["kind"]]}
+        c.cell_context(job, ctx)
+        g = job.guards
+        ctx["guards"] = {"frozen_n": g.frozen_samples, "late_s": rapid_num(g.late_sample_s)}
+        ctx["log_key_lines"] = c.key_lines(job, {
+            "job": ctx["job_name"], "hash": job.source_hash, "module": ctx["module"],
+            "generator": f"fswgen {__version__}", "target": ctx["target"], "kind": self.name,
+            "v_mm_s": rapid_num(job.v_mm_s), "spindle_rpm": rapid_num(job.spindle_rpm),
+            "T_s": rapid_num(params.T_s), "nd": str(nd), "preview_samples": str(preview),
+            "initial_depth_mm": rapid_num(params.initial_depth_mm), "reference": ref.kind,
+        })
+        return ctx
+
+    def reference_model(self, job, n: int, seed: int | None = None, precision: str = "float32") -> list[tuple]:
+        """The log rows (log_columns) of the closed loop of eqs. 1-5, 23, 27 on the job's plant for n samples;
+        in float32 through the robot's path correction as the module writes it, CorrRead check included."""
+        from fswgen.codegen.context import CORR_TOL_MM
+        from fswgen.reference.cell import Actuator
+        from fswgen.reference.simulate import run_samples
+
+        actuator = Actuator(job.wiring()) if precision == "float32" else None
+        samples, _ = run_samples(job.controller(precision), job.plant(seed), n, actuator, CORR_TOL_MM)
+        return [tuple(getattr(s, c) for c in self.log_columns) for s in samples]
+
+    def verify_stages(self):
+        from fswgen.verification.verify import _verify_weld
+
+        return _verify_weld
