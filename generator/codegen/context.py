@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import textwrap
 
-from fswgen import __version__, project
+from fswgen import project
 from fswgen.job import Job, JobError
 from fswgen.job.checks import check_log_file
 from fswgen.rapid_format import MAX_STRING, TARGETS, RapidFormatError, check_identifier, rapid_num, rapid_string

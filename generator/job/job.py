@@ -433,12 +433,11 @@ class Job:
         return Controller(params, self.reference_signal(), precision=precision)
 
     def step_schedule(self):
-        """A step test's depth segments, rate limited (fswgen.reference.steptest.StepSchedule)."""
-        from fswgen.reference.steptest import StepSchedule
-
-        st = self["steptest"]
-        return StepSchedule(tuple(st["depth_levels_mm"]), tuple(st["durations_s"]), st["T_s"],
-                            self["limits"]["depth_rate_mm_s"], self.initial_depth_mm)
+        """A step test's depth segments, rate limited (fswgen.reference.steptest.StepSchedule; its kind makes it,
+        fswgen.kinds.steptest)."""
+        if not hasattr(self.module_kind, "step_schedule"):
+            raise JobError(self.path, "job.kind", f"a {self.kind!r} job has no depth schedule")
+        return self.module_kind.step_schedule(self)
 
     # ------------------------------------------------------------------ the simulated process
     @property

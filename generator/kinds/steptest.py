@@ -41,6 +41,14 @@ class StepTest(ModuleKind):
         """The first segment's depth: the test starts on it."""
         return job.kind_section["depth_levels_mm"][0]
 
+    def step_schedule(self, job):
+        """The depth segments, rate limited (fswgen.reference.steptest.StepSchedule)."""
+        from fswgen.reference.steptest import StepSchedule
+
+        st = job.kind_section
+        return StepSchedule(tuple(st["depth_levels_mm"]), tuple(st["durations_s"]), st["T_s"],
+                            job.limits.depth_rate_mm_s, job.initial_depth_mm)
+
     def check(self, job) -> None:
         """The segments (as many durations as depths, each depth within the limits, all within the traverse),
         the plunge depth, and guards G1-G3 against the model's force at every depth."""

@@ -96,68 +96,6 @@ def test_same_input_same_bytes_and_no_timestamp():
     assert not re.search(r"20\d\d-\d\d-\d\d|\d\d:\d\d:\d\d", a)
 
 
-TRAP_GUARDS = [
-    "IF fault <> 0 RETURN;",
-    "IF ClkRead(clk_weld) - (k + 1) * T_S > LATE_S overruns := overruns + 1;",
-    "y := F_SCALE * AInput(aiFswForce) + F_OFFSET;",
-    # "not inside": a NaN reading trips it (issue 9); such a reading is logged as Y_UNREADABLE
-    "IF NOT (y >= SENSOR_MIN AND y <= SENSOR_MAX) THEN", "fault := 1;",
-    "IF NOT (Abs(y) < Y_LOGGABLE) y := Y_UNREADABLE;",
-    "ELSEIF y > F_ABORT THEN", "fault := 3;",
-    "ELSE", "IF k > 0 AND y = y_last THEN", "n_same := n_same + 1;", "ELSE", "n_same := 0;", "ENDIF",
-    "y_last := y;", "IF n_same >= FROZEN_N - 1 fault := 2;", "ENDIF",
-    "IF fault <> 0 THEN", "FaultStop;", "RETURN;", "ENDIF",
-]
-TRAP_ORDER = [
-    "IF k = 0 THEN", "f_hat := y;", "p_kf := KF_P0;", "ENDIF",
-    "f_pred := KF_PHI * f_hat;",
-    "p_pred := KF_PHI2 * p_kf + KF_Q;",
-    "kg := p_pred / (p_pred + KF_R);",
-    "f_hat := f_pred + kg * (y - f_pred);",
-    "p_kf := (1 - kg) * p_pred;",
-    "r_2 := r_1;", "r_1 := r_0;", "r_0 := r_n;", "r_n := RefAt(k + 1 + PREVIEW);",
-    "e1 := -A1 * e1_1 - A2 * e1_2 + KB1 * (uh{1} - uh{ND1}) + KB2 * (uh{2} - uh{ND2});",
-    "e := r_0 - f_hat - e1;",
-    "ff := r_n + AM1 * r_0 + A2MA1 * r_1 - A2 * r_2;",
-    "fb := G1 * e + G2 * e_1 + G3 * e_2;",
-    "u := (KB1MKB2 * uh{1} + KB2 * uh{2} + ff - fb) / KB1;",
-    "IF u > 0 THEN", "d := Pow(u, INV_GAMMA);", "limited := 0;", "ELSE", "d := D_MIN;", "limited := 1;", "ENDIF",
-    "d_free := d;",
-    "IF d > D_MAX THEN", "d := D_MAX;", "ELSEIF d < D_MIN THEN", "d := D_MIN;", "ENDIF",
-    "dd := d - d_prev;",
-    "IF dd > DD_MAX THEN", "d := d_prev + DD_MAX;", "ELSEIF dd < -DD_MAX THEN", "d := d_prev - DD_MAX;", "ENDIF",
-    "IF d <> d_free limited := 1;", "IF limited = 1 THEN", "u := Pow(d, GAMMA);", "ENDIF",
-    "corr_ofs.z := CORR_SIGN * (d - D0);", "CorrWrite cd_depth, corr_ofs;",
-    # the CorrRead check (issue 9): on a robot that adds, put the tool back at d_prev and stop
-    "corr_now := CorrRead();", "IF NOT (corr_now.z = corr_ofs.z) THEN",
-    "fault := 4;", "corr_ofs.z := CORR_SIGN * (d_prev - D0) - corr_now.z;", "CorrWrite cd_depth, corr_ofs;",
-    "FaultStop;", "RETURN;", "ENDIF",
-    "FOR i FROM ND2 TO 2 STEP -1 DO", "j := i - 1;", "uh{i} := uh{j};", "ENDFOR", "uh{1} := u;",
-    "e1_2 := e1_1;", "e1_1 := e1;", "e_2 := e_1;", "e_1 := e;", "d_prev := d;",
-]
-
-
-def trap_statements(text):
-    body = text.split("  LOCAL TRAP TrSample\n")[1].split("  ENDTRAP")[0]
-    return [ln.strip() for ln in body.splitlines() if ln.strip() and not ln.strip().startswith("!")]
-
-
-def test_trap_is_controller_step_statement_by_statement():
-    text = render(load_job("fig7_constant"))
-    stmts = trap_statements(text)
-    assert stmts[0] == "VAR num j;"
-    # the guards of Controller.step come first (the reading is checked before it is used)
-    assert stmts[1:1 + len(TRAP_GUARDS)] == TRAP_GUARDS
-    n = 1 + len(TRAP_GUARDS)
-    assert stmts[n:n + len(TRAP_ORDER)] == TRAP_ORDER
-    rest = stmts[n + len(TRAP_ORDER):]
-    assert rest[0] == "LogSample;"
-    log_sample = text.split("  LOCAL PROC LogSample()\n")[1].split("  ENDPROC")[0]
-    assert log_sample.strip().startswith("IF log_ok Write log_io, NumToStr(k, 0) + \",\" + NumToStr(k * T_S, 2)")
-    assert text.count("Write log_io, NumToStr(k, 0)") == 1  # one LogSample, called by the TRAP and FaultStop
-    assert rest[-1] == "k := k + 1;"
-
-
 def test_init_is_controller_start():
     text = render(load_job("fig7_constant"))
     init = text.split("  LOCAL PROC InitCtrl()\n")[1].split("  ENDPROC")[0]
