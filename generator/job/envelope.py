@@ -119,6 +119,10 @@ RULES = (
     Rule("P2", "robot.start_mm, robot.end_mm",
          f"every coordinate within +-{COORD_MAX_MM:g} mm; path length in [{PATH_LENGTH_MIN_MM:g}, {PATH_LENGTH_MAX_MM:g}] mm",
          "a bounded weld, in the robot's reach; the length bounds the samples of a run"),
+    Rule("P3", "robot.approach_height_mm, robot.plate_tolerance_mm",
+         "approach_height_mm above plate_tolerance_mm (unset: 0)",
+         "the approach runs at travel_speed_mm_s (up to 250 mm/s): it must end above the highest plate the"
+         " fixture may hold, so that the tool meets a high plate in the plunge, at plunge_speed_mm_s"),
     Rule("T1", "robot.orient_quat",
          f"a unit quaternion (norm within {QUAT_NORM_TOL:g} of 1) whose tool z axis is within {TOOL_TILT_MAX_DEG:g} deg"
          " of the plate's inward normal (-z of the work object)",
@@ -231,6 +235,11 @@ def check_cell(job) -> None:
     if not PATH_LENGTH_MIN_MM <= length <= PATH_LENGTH_MAX_MM:
         raise EnvelopeError("robot.end_mm", f"the path is {_num(length)} mm long: must be in"
                             f" [{PATH_LENGTH_MIN_MM:g}, {PATH_LENGTH_MAX_MM:g}] mm from robot.start_mm", "P2")
+    tolerance = job.robot_path.plate_tolerance_mm
+    if not rob["approach_height_mm"] > tolerance:
+        raise EnvelopeError("robot.approach_height_mm", f"{_num(rob['approach_height_mm'])} mm: must be above"
+                            f" robot.plate_tolerance_mm ({_num(tolerance)} mm), or the approach at travel speed"
+                            " may meet a high plate", "P3")
     norm = math.sqrt(sum(c * c for c in rob["orient_quat"]))
     if abs(norm - 1.0) > QUAT_NORM_TOL:
         raise EnvelopeError("robot.orient_quat", f"must be a unit quaternion, norm is {norm:.9g}", "T1")

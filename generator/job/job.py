@@ -63,6 +63,7 @@ class RobotPath:
     orient_quat: tuple[float, ...]
     robconf: tuple[int, ...]
     approach_height_mm: float
+    plate_tolerance_mm: float  # how far the plate may lie above the path's z; the approach point is above it
     travel_speed_mm_s: float
     plunge_speed_mm_s: float  # as the job says (Job.plunge_speed_mm_s is the one the module uses)
     dwell_s: float
@@ -286,6 +287,7 @@ class Job:
         return RobotPath(
             start_mm=tuple(r["start_mm"]), end_mm=tuple(r["end_mm"]), orient_quat=tuple(r["orient_quat"]),
             robconf=tuple(r["robconf"]), approach_height_mm=r["approach_height_mm"],
+            plate_tolerance_mm=r["plate_tolerance_mm"] or 0.0,
             travel_speed_mm_s=r["travel_speed_mm_s"], plunge_speed_mm_s=r["plunge_speed_mm_s"],
             dwell_s=r["dwell_s"], retract_speed_mm_s=r["retract_speed_mm_s"],
         )

@@ -218,6 +218,10 @@ COMMON_SCHEMA["robot"] = {
     "orient_quat": Field(list, [0.0, 1.0, 0.0, 0.0], doc="tool orientation [q1, q2, q3, q4] (unit quaternion; tool z within 3 deg of -z, envelope T1)"),
     "robconf": Field(list, [0, 0, 0, 0], doc="robot configuration [cf1, cf4, cf6, cfx] (confdata): integers, cf1, cf4, cf6 quadrants -4..3, cfx 0..7"),
     "approach_height_mm": F(5.0, lo=0.0, hi=100.0, lo_open=True, doc="approach/retract point above the surface"),
+    # unset, not 0, by default: an unset key stays out of the job's hash, so modules of jobs without it keep theirs
+    "plate_tolerance_mm": F(None, lo=0.0, hi=50.0, doc=(
+        "how far the plate's surface may lie above the path's z (its thickness and the fixture's tolerance);"
+        " unset: 0. The approach point must lie above it (envelope P3)")),
     "travel_speed_mm_s": F(50.0, lo=0.0, hi=250.0, lo_open=True, doc="speed to the approach point"),
     "plunge_speed_mm_s": F(0.5, lo=0.0, hi=SAFE_DEPTH_RATE_MM_S, lo_open=True,
                            doc="plunge from the approach point to d0; at most limits.depth_rate_mm_s (envelope S1)",

@@ -464,3 +464,25 @@ def test_corrread_check_per_declared_mode():
     assert "CONST num CORR_TOL := 0.001;" in incr
     assert "IF NOT (Abs(corr_now.z - CORR_SIGN * (d - D0)) <= CORR_TOL) THEN" in incr
     assert "      corr_ofs.z := CORR_SIGN * (d_prev - D0);\n" in incr
+
+
+@pytest.mark.parametrize("stem", ["fig7_constant", "steptest_run1"])
+def test_plate_tolerance_is_stated_and_the_module_still_verifies(stem, tmp_path):
+    from fswgen.verification.verify import verify_module
+    from jobtoml import toml_dumps
+
+    raw = copy.deepcopy(RAW[stem])
+    raw.setdefault("robot", {})["plate_tolerance_mm"] = 2.0
+    job_file = tmp_path / "high_plate.toml"
+    job_file.write_text(toml_dumps(raw))
+    job, plain = validate(raw, job_file), job_from(stem)
+    assert job.robot_path.plate_tolerance_mm == 2.0 and plain.robot_path.plate_tolerance_mm == 0.0
+    assert job.source_hash != plain.source_hash  # the module records the job it was made for
+    text = render(job)
+    assert "The plate may lie up to 2 mm above the path" in text
+    assert "plate_tolerance_mm" not in render(plain)  # unset: the module of today's jobs, byte for byte
+    # the approach point is the job's (it clears the plate): the motions verify checks are unchanged
+    assert consts_of(text)["APPROACH_MM"] == consts_of(render(plain))["APPROACH_MM"] == "5"
+    module = tmp_path / "high_plate.mod"
+    module.write_text(text)
+    assert verify_module(module, job_file).ok

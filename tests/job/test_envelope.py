@@ -281,6 +281,11 @@ BOUNDARIES = [
      job_with(FIG7, robot={"end_mm": [2000.001, 0.0, 0.0]})),
     ("P2", "robot.end_mm", job_with(FIG7, robot={"end_mm": [1.0, 0.0, 0.0]}),
      job_with(FIG7, robot={"end_mm": [0.999, 0.0, 0.0]})),
+    # the approach point (5 mm above the path) must lie above the highest plate the fixture may hold
+    ("P3", "robot.approach_height_mm", job_with(FIG7, robot={"plate_tolerance_mm": 4.999}),
+     job_with(FIG7, robot={"plate_tolerance_mm": 5.0})),
+    ("P3", "robot.approach_height_mm", job_with(STEP1, robot={"plate_tolerance_mm": 2.0, "approach_height_mm": 2.001}),
+     job_with(STEP1, robot={"plate_tolerance_mm": 2.0, "approach_height_mm": 2.0})),
     ("T1", "robot.orient_quat", job_with(FIG7, robot={"orient_quat": tilted_quat(2.999)}),
      job_with(FIG7, robot={"orient_quat": tilted_quat(3.001)})),
     ("T1", "robot.orient_quat", job_with(FIG7, robot={"orient_quat": [0.0, 1.0 + 1e-7, 0.0, 0.0]}),
