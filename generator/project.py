@@ -99,7 +99,8 @@ def _project(root: Path, config: Path, table: dict, prefix: str = "") -> Project
             if not isinstance(table[key], dict):
                 raise ProjectError(f"{config}: {prefix}{key}: must be a table")
         elif key not in DEFAULTS:
-            raise ProjectError(f"{config}: {prefix}{key}: unknown key (known: {', '.join((*DEFAULTS, *COMMAND_TABLES))})")
+            known = ", ".join((*DEFAULTS, *COMMAND_TABLES))
+            raise ProjectError(f"{config}: {prefix}{key}: unknown key (known: {known})")
     folders = {}
     for key, default in DEFAULTS.items():
         value = table.get(key, default)

@@ -117,7 +117,8 @@ def read_step_log(path: str | Path, skip_s: float = DEFAULTS["skip_s"],
     k = log.column("k")
     for i in range(1, len(k)):
         if k[i] != k[i - 1] + 1:
-            raise LogError(log.path, log.line_numbers[i], f"k jumps from {k[i - 1]:g} to {k[i]:g} (a sample is missing)")
+            raise LogError(log.path, log.line_numbers[i],
+                           f"k jumps from {k[i - 1]:g} to {k[i]:g} (a sample is missing)")
     y = np.array(log.column("F_raw_kN"))
     d = np.array(log.column("d_cmd_mm"))
     for i, (yi, di) in enumerate(zip(y, d)):
@@ -288,7 +289,8 @@ def identify(paths, *, P0: float = DEFAULTS["P0"], reset_fraction: float = DEFAU
         "model": model,
         "static": {"C": static.C, "alpha": static.alpha, "beta": static.beta, "gamma": static.gamma, **static_info},
         "runs": runs,
-        "settings": {"exponents": exponents, "P0": P0, "reset_fraction": reset_fraction, "regressors": "deviation" if deviation else "absolute",
+        "settings": {"exponents": exponents, "P0": P0, "reset_fraction": reset_fraction,
+                     "regressors": "deviation" if deviation else "absolute",
                      "nd": nd, "skip_s": skip_s, "min_steady_s": min_steady_s, "q_ratio": q_ratio,
                      "force": "filtered (eq. 11)"},
         "eq16": {"dc_gain": eq16.dc_gain(), "dominant_pole": float(abs(eq16.poles()[0])),

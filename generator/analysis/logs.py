@@ -110,7 +110,8 @@ def parse_log(text: str, path: str = "<log>", required: tuple[str, ...] = (), mi
             continue
         last = cut and n == len(split)
         if len(cells) != len(columns):
-            raise LogError(path, n, f"has {len(cells)} cells, the header has {len(columns)}" + (cut_note if last else ""))
+            raise LogError(path, n,
+                           f"has {len(cells)} cells, the header has {len(columns)}" + (cut_note if last else ""))
         if last:  # before the cells: a cut line's last cell is empty or a partial number
             raise LogError(path, n, "no newline at the end: the log was cut off while it was written (its last"
                            " number may be partial)")

@@ -88,7 +88,8 @@ def plot_identification_summary(rep: dict, path: Path) -> None:
         ax.grid(alpha=0.3, axis="y")
         ax.legend(fontsize=8, loc="lower right")
     lo = min(r["dc_gain"] for r in runs)
-    ax_g.set_ylim(min(0.9 * lo, 0.95 * rep["eq16"]["dc_gain"]), 1.05 * max(max(r["dc_gain"] for r in runs), rep["eq16"]["dc_gain"]))
+    hi = max(r["dc_gain"] for r in runs)
+    ax_g.set_ylim(min(0.9 * lo, 0.95 * rep["eq16"]["dc_gain"]), 1.05 * max(hi, rep["eq16"]["dc_gain"]))
     ax_p.set_ylim(0.5, 1.0)
     fig.suptitle("identified per run (bars) vs average and eq. 16", fontsize=10)
     fig.tight_layout()
@@ -161,8 +162,9 @@ def plot_replay(rep: dict, path: Path) -> None:
         tk = t[first["k"]]
         for ax in (ax_f, ax_d):
             ax.axvline(tk, color="tab:red", lw=1.0)
-        ax_d.annotate(f"first mismatch: {first['signal']} at k={first['k']}", (tk, 0.9), xycoords=("data", "axes fraction"),
-                      fontsize=8, color="tab:red", xytext=(4, 0), textcoords="offset points")
+        ax_d.annotate(f"first mismatch: {first['signal']} at k={first['k']}", (tk, 0.9),
+                      xycoords=("data", "axes fraction"), fontsize=8, color="tab:red", xytext=(4, 0),
+                      textcoords="offset points")
     ax_d.set_ylabel("plunge depth (mm)")
     ax_d.set_xlabel("time (s)")
     ax_d.legend(loc="lower right", fontsize=7)

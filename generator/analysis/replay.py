@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from fswgen.job import JobError, load_job
+from fswgen.job import load_job
 from fswgen.analysis.logs import LogError, read_log
 from fswgen.reference import module_contract as contract
 from fswgen.reference.module_contract import LOG_DECIMALS, PROVENANCE_KEYS
@@ -99,7 +99,8 @@ def read_weld_log(path):
     k = log.column("k")
     for i, ki in enumerate(k):
         if ki != i:
-            raise LogError(log.path, log.line_numbers[i], f"k is {ki:g}, expected {i} (replay needs every sample from k = 0)")
+            raise LogError(log.path, log.line_numbers[i],
+                           f"k is {ki:g}, expected {i} (replay needs every sample from k = 0)")
     return log
 
 

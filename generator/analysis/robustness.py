@@ -25,7 +25,7 @@ Per case, two closed loops (fswgen.reference.simulate.closed_loop):
 Each case also gets the spectral radius of its exact linear loop (reference/loop_analysis.py, key
 linear_rho): rho >= 1 is exactly the set of cases that do not settle for the paper's gains.
 
-The second half is ``fswgen design --robust`` (issue 10): the linear loop on the same 66 plants
+The second half is ``fswgen design --robust``: the linear loop on the same 66 plants
 (robust_report: cases, worst case, margins of both hypotheses, noise activity, the suggested
 specification of the robust search) and the verdict every weld module's header states (header_lines).
 """
@@ -37,7 +37,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from fswgen.job import JobError, load_job
+from fswgen.job import load_job
 from fswgen.reference import paper
 from fswgen.reference.tracking_controller import Controller
 from fswgen.reference.metrics import step_metrics, tracking_metrics
@@ -95,7 +95,8 @@ def _case(job, model: DynamicModel, v, w_rpm, nd_plant: int, hypothesis: str) ->
     err_tail = np.abs(r[tail] - f[tail]) if finite else np.array([math.inf])
     stable = finite and float(np.max(err_tail)) < 0.02 * step
     sm = step_metrics(r, f, T, band_pct=SETTLE_BAND_PCT)[0] if finite else None
-    at_limit = float(np.mean((tr["d_cmd_mm"] <= params.depth_min_mm + 1e-6) | (tr["d_cmd_mm"] >= params.depth_max_mm - 1e-6)))
+    depth = tr["d_cmd_mm"]
+    at_limit = float(np.mean((depth <= params.depth_min_mm + 1e-6) | (depth >= params.depth_max_mm - 1e-6)))
     # noise at a constant reference
     cfg = job.plant_config()
     cfg = replace(cfg, hypothesis=hypothesis, offset_kN=0.0, gain_scale=1.0, surface_step_mm=0.0,
@@ -195,8 +196,10 @@ def table_markdown(rep: dict) -> str:
             _fmt(None if h[key] is None else h[key] * scale, spec) for h in (f, r))
         stable = " / ".join("yes" if h["stable"] else ("**no** (lc)" if h["limited_tail_fraction"] > 0.25 else "**no**")
                             for h in (f, r))
-        rho = " / ".join(f"**{h['linear_rho']:.3f}**" if h["linear_rho"] >= 1.0 else f"{h['linear_rho']:.3f}" for h in (f, r))
-        lines.append(f"| {plant} | {f['v_mm_s']:g}, {f['spindle_rpm']:g} | {nd} | {stable} | {rho} | {pair('overshoot_pct', '.1f')}"
+        rho = " / ".join(f"**{h['linear_rho']:.3f}**" if h["linear_rho"] >= 1.0 else f"{h['linear_rho']:.3f}"
+                         for h in (f, r))
+        lines.append(f"| {plant} | {f['v_mm_s']:g}, {f['spindle_rpm']:g} | {nd} | {stable} | {rho} | "
+                     f"{pair('overshoot_pct', '.1f')}"
                      f" | {pair('settling_time_s', '.1f')} | {pair('steady_state_error_kN', '.1f', 1000.0)}"
                      f" | {pair('noise_std_N', '.0f')} |")
     return "\n".join(lines)
@@ -223,7 +226,7 @@ def design_responses(job) -> dict:
     return out
 
 
-# --------------------------------------------------------------------------- the linear robust check (issue 10)
+# --------------------------------------------------------------------------- the linear robust check
 COST_NOTE = ("on the exact model tracking does not depend on the gains (f = r delayed by nd); with model mismatch"
              " or when a limit acts, recovery follows the slowest design pole (fig8 steps settle in 6.1 s with"
              " tau 1.5 s instead of 4.1 s with the paper's 0.9 s)")
@@ -325,15 +328,18 @@ def _margin_line(m: dict) -> str:
     gm = "none" if m["gain_margin"] is None else f"{m['gain_margin']:.2f} ({m['gain_margin_db']:.1f} dB)"
     n = len(m["gain_crossovers"])
     first = m["gain_crossovers"][0] if n else None
-    pm = "no gain crossover" if first is None else f"PM {first['phase_margin_deg']:.1f} deg @{first['w_rad_s']:.2f} rad/s"
-    dm = "inf" if m["delay_margin_s"] is None else f"{m['delay_margin_s']:.3g} s ({m['delay_margin_samples']:.3g} samples)"
+    pm = ("no gain crossover" if first is None
+          else f"PM {first['phase_margin_deg']:.1f} deg @{first['w_rad_s']:.2f} rad/s")
+    dm = ("inf" if m["delay_margin_s"] is None
+          else f"{m['delay_margin_s']:.3g} s ({m['delay_margin_samples']:.3g} samples)")
     am = "inf" if m["advance_margin_samples"] is None else f"{m['advance_margin_samples']:.3g} samples"
     from fswgen.reference.loop_analysis import delays_text
 
     lo, hi = m["stable_gain_range"]
     return (f"GM {gm}; {n} gain crossover{'s' if n != 1 else ''}, {pm}; Ms {m['ms']:.2f}, Mt {m['mt']:.2f}\n"
             f"                         delay margin {dm}; advance margin {am}; stable plant delays"
-            f" {delays_text(m['stable_delays'])}; stable plant gain {lo:g}-{'inf' if hi is None else format(hi, '.3g')}")
+            f" {delays_text(m['stable_delays'])};"
+            f" stable plant gain {lo:g}-{'inf' if hi is None else format(hi, '.3g')}")
 
 
 def case_table(cases: list[dict], rho_max: float) -> list[str]:
@@ -372,7 +378,8 @@ def print_robust(rep: dict) -> None:
     if nz["noise_std_kN"] > 0:
         cmp = ">" if nz["warning"] else "<="
         tail = ": WARNING, the rate limit acts on noise alone" if nz["warning"] else ""
-        print(f"noise          {1000 * nz['noise_std_kN']:g} N white: filtered force std {nz['filtered_noise_std_N']:.1f} N;"
+        print(f"noise          {1000 * nz['noise_std_kN']:g} N white: filtered force std "
+              f"{nz['filtered_noise_std_N']:.1f} N;"
               f" depth step std {nz['depth_step_std_mm']:.3f} mm/sample {cmp} rate limit"
               f" {nz['rate_limit_mm_per_sample']:.3g}{tail}")
     if sg is None:
@@ -397,7 +404,8 @@ def header_lines(job) -> list[str]:
     nd = job.dynamic_model().nd
     lines = [f"Robust check (fswgen design --robust; {len(v['cases'])} plants: the model and Table 2 runs 1-10,",
              f"  nd {max(0, nd - 1)}-{nd + 1}, filtered/raw): worst rho {v['worst']['rho']:.4f} ({v['worst_text']});",
-             f"  {v['unstable']} unstable, {v['above_rho_max']} above {v['rho_max']:g}: {'ok' if v['pass'] else 'FAIL'}"]
+             f"  {v['unstable']} unstable, {v['above_rho_max']} above {v['rho_max']:g}:"
+             f" {'ok' if v['pass'] else 'FAIL'}"]
     for hyp in ("filtered", "raw"):
         m = margins(loop_of(job, job.design().gains), nominal_plant(job, hyp))
         dm = m.delay_margin_s

@@ -16,7 +16,8 @@ def simulate_run(job, seconds: float | None = None, seed: int | None = None, pre
     plant = job.plant(seed)
     n = job.samples(seconds)
     if n < 1:  # fewer than one sample: nothing to simulate or measure
-        raise JobError(job.path, "plant.seconds", f"{job.plant_seconds:g} s is less than one sample (T_s = {job.T_s:g} s)")
+        raise JobError(job.path, "plant.seconds",
+                       f"{job.plant_seconds:g} s is less than one sample (T_s = {job.T_s:g} s)")
     trace = closed_loop(ctrl, plant, n)
     metrics = trace_metrics(trace, ctrl.params)
     if job.reference_kind == "steps":

@@ -50,7 +50,7 @@ def cmd_design(args) -> int:
     from pathlib import Path
 
     from fswgen.analysis.design_report import design_report
-    from fswgen.job import JobError, load_job
+    from fswgen.job import load_job
 
     exclude, rho_max, gain_factor = robust_args(args)
     job = load_job(args.job or DEFAULT_JOB)
@@ -86,13 +86,15 @@ def _print_design(rep: dict) -> None:
     m, g, cl, f = rep["model"], rep["gains"], rep["closed_loop"], rep["filter"]
     fmt = lambda zs: ", ".join(f"{re:.4g}{im:+.4g}j" if im else f"{re:.4g}" for re, im in zs)  # noqa: E731
     print(f"job            {rep['job']} (hash {rep['job_hash']})")
-    print(f"model          a1={m['a1']:.6g} a2={m['a2']:.6g} b1={m['b1']:.6g} b2={m['b2']:.6g} nd={m['nd']} T={m['T']:g} s")
+    print(f"model          a1={m['a1']:.6g} a2={m['a2']:.6g} b1={m['b1']:.6g} b2={m['b2']:.6g}"
+          f" nd={m['nd']} T={m['T']:g} s")
     print(f"open loop      poles {fmt(m['open_loop_poles'])}", end="")
     if m["time_constants_s"]:
         print("; time constants " + ", ".join(f"{t:.4g} s" for t in m["time_constants_s"]), end="")
     print(f"; DC gain {m['dc_gain']:.4g}")
     p = rep["process"]
-    print(f"process        v={p['v_mm_s']:g} mm/s, spindle {p['spindle_rpm']:g} rpm, v^alpha w^beta = {p['process_factor']:.4g}")
+    print(f"process        v={p['v_mm_s']:g} mm/s, spindle {p['spindle_rpm']:g} rpm,"
+          f" v^alpha w^beta = {p['process_factor']:.4g}")
     des = rep["desired"]
     spec = (f"tau={des['tau_s']:g} s, wn={des['wn_rad_s']:g} rad/s, zeta={des['zeta']:g}" if "tau_s" in des
             else f"poles {des['poles']}")
@@ -101,8 +103,8 @@ def _print_design(rep: dict) -> None:
     print(f"               z^3 {cl['polynomial'][1]:+.5g} z^2 {cl['polynomial'][2]:+.5g} z {cl['polynomial'][3]:+.5g}")
     print(f"gains          g1={g['g1']:.5g} g2={g['g2']:.5g} g3={g['g3']:.4g}")
     print(f"closed loop    poles {fmt(cl['poles'])}")
-    print(f"filter         R={f['R_kN2']:.4g} kN^2, Q={f['Q_kN2']:.4g} kN^2, steady-state gain {f['steady_state_gain']:.4g},"
-          f" variance ratio {f['variance_ratio']:.4g}")
+    print(f"filter         R={f['R_kN2']:.4g} kN^2, Q={f['Q_kN2']:.4g} kN^2,"
+          f" steady-state gain {f['steady_state_gain']:.4g}, variance ratio {f['variance_ratio']:.4g}")
     lim = rep["limits"]
-    print(f"limits         depth [{lim['depth_min_mm']:g}, {lim['depth_max_mm']:g}] mm, rate {lim['depth_rate_mm_s']:g} mm/s;"
-          f" preview {rep['preview_samples']} samples")
+    print(f"limits         depth [{lim['depth_min_mm']:g}, {lim['depth_max_mm']:g}] mm,"
+          f" rate {lim['depth_rate_mm_s']:g} mm/s; preview {rep['preview_samples']} samples")

@@ -37,7 +37,8 @@ def cmd_replay(args) -> int:
         print(f"mismatch: {s} at k={k} (line {e['line']}): logged {e['logged_value']:.6f}, recomputed"
               f" {e['recomputed_value']:.6f}, |dev| {abs(e['logged_value'] - e['recomputed_value']):.3g} > tolerance"
               f" {e['tolerance']:.3g}")
-    hash_note = {True: "= log hash", False: f"!= log hash {rep['log_hash']}", None: "log has no hash"}[rep["hash_match"]]
+    hash_notes = {True: "= log hash", False: f"!= log hash {rep['log_hash']}", None: "log has no hash"}
+    hash_note = hash_notes[rep["hash_match"]]
     print(f"replay {rep['log']} against {rep['job']} (hash {rep['job_hash']} {hash_note}): {rep['samples']} samples")
     print(f"  {'signal':10s} {'tolerance':>10s} {'max |dev|':>10s} {'at k':>6s} {'first k beyond':>15s}")
     for s, e in rep["signals"].items():

@@ -36,6 +36,7 @@ def cmd_robustness(args) -> int:
     else:
         print(f"controller of {rep['job']} on {len(rep['cases'])} plants (each cell: hypothesis filtered / raw)")
         print(table_markdown(rep).replace("|---|---|---|---|---|---|---|---|---|\n", ""))
-        print(f"{rep['unstable']} of {len(rep['cases'])} cases unstable or not settled; {rep['linear_unstable']} with the"
+        print(f"{rep['unstable']} of {len(rep['cases'])} cases unstable or not settled; {rep['linear_unstable']} with"
+              " the"
               f" linear loop's spectral radius >= 1 (worst {rep['linear_worst_rho']:.4f}; bold)")
     return 0

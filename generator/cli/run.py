@@ -174,8 +174,8 @@ def cmd_run(args) -> int:
             print("fswgen: --plot: nothing plotted (it plots a weld module's log; for step tests see"
                   " fswgen identify --plot)", file=sys.stderr)
     if result.stop_reason == "max_time":  # cut off, not finished: the run did not do its job
-        print(f"fswgen: {path}: stopped by the time limit at t = {result.end_time_s:.3f} s: {args.entry} did not return",
-              file=sys.stderr)
+        print(f"fswgen: {path}: stopped by the time limit at t = {result.end_time_s:.3f} s:"
+              f" {args.entry} did not return", file=sys.stderr)
         return 1
     return 0
 

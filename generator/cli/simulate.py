@@ -41,7 +41,8 @@ def cmd_simulate(args) -> int:
         print(json.dumps(metrics, indent=2))
     else:
         print(f"{job.stem}: {metrics['samples']} samples, preview {metrics['preview_samples']}")
-        for label, m in (("filtered force", metrics), ("measured force", metrics["measured"]), ("true force", metrics["true"])):
+        forces = (("filtered force", metrics), ("measured force", metrics["measured"]), ("true force", metrics["true"]))
+        for label, m in forces:
             print(f"  {label:15s} std {m['std_N']:6.1f} N ({m['std_pct']:.2f} %), MAE {m['mae_kN']:.4f} kN,"
                   f" max |err| {m['max_abs_err_kN']:.4f} kN")
         print(f"  depth at a limit {metrics['at_limit_fraction'] * 100:.1f} % of samples")

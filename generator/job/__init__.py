@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from fswgen.job.schema import (
     COMMON_SCHEMA, DEFAULT_FORCE_MODEL_FACTOR, FLT32_MAX, FLT32_MIN_NORMAL, KB1_MIN, MODEL_FILE_KEYS, REFERENCE_KEYS,
-    REFERENCE_OPTIONAL, REQUIRED, SAFE_DEPTH_MAX_MM, SAFE_DEPTH_MIN_MM, SAFE_DEPTH_RATE_MM_S, SCHEMA, F, Field, I,
-    JobError, S,
+    REFERENCE_OPTIONAL, REQUIRED, SAFE_DEPTH_MAX_MM, SAFE_DEPTH_MIN_MM, SAFE_DEPTH_RATE_MM_S, SCHEMA, Field, Integer,
+    JobError, Number, String,
 )
 from fswgen.job.kind_registry import kind_names, module_kind, module_kinds
 from fswgen.job.job import Guards, Job, Limits, RobotPath
@@ -23,7 +23,8 @@ from fswgen.project import JOBS_DIR
 __all__ = [
     "COMMON_SCHEMA", "DEFAULT_FORCE_MODEL_FACTOR", "FLT32_MAX", "FLT32_MIN_NORMAL", "JOBS_DIR", "KB1_MIN",
     "MODEL_FILE_KEYS", "REFERENCE_KEYS", "REFERENCE_OPTIONAL", "REQUIRED", "SAFE_DEPTH_MAX_MM", "SAFE_DEPTH_MIN_MM",
-    "SAFE_DEPTH_RATE_MM_S", "SCHEMA", "F", "Field", "Guards", "I", "Job", "JobError", "Limits", "RobotPath", "S",
+    "SAFE_DEPTH_RATE_MM_S", "SCHEMA", "Field", "Guards", "Integer", "Job", "JobError", "Limits", "Number",
+    "RobotPath", "String",
     "find_job", "force_range_kN", "kind_names", "load_job", "module_kind", "module_kinds", "reference_values",
     "schema_markdown", "shipped_jobs", "validate",
 ]

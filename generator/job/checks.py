@@ -142,12 +142,13 @@ def _check_guards(job: Job) -> None:
     g, path = job["guards"], job.path
     if not g["sensor_min_kN"] < g["force_abort_kN"] <= g["sensor_max_kN"]:
         raise JobError(path, "guards.force_abort_kN",
-                       f"must lie in (guards.sensor_min_kN, guards.sensor_max_kN] = ({g['sensor_min_kN']:g}, {g['sensor_max_kN']:g}],"
-                       f" got {g['force_abort_kN']:g}")
+                       f"must lie in (guards.sensor_min_kN, guards.sensor_max_kN] ="
+                       f" ({g['sensor_min_kN']:g}, {g['sensor_max_kN']:g}], got {g['force_abort_kN']:g}")
     late = g.get("late_sample_s")  # a kind without the late-sample guard has no such key
     if late is not None and late >= job.T_s:
         kind = job.module_kind
-        raise JobError(path, "guards.late_sample_s", f"must be below the sample period {kind.period_key} ({job.T_s:g} s)")
+        raise JobError(path, "guards.late_sample_s",
+                       f"must be below the sample period {kind.period_key} ({job.T_s:g} s)")
 
 
 # confdata (ABB RAPID reference, confdata; the quadrant ranges recalled, unverified): cf1, cf4, cf6 are the
@@ -210,7 +211,7 @@ def check_depth_in_limits(job: Job, key: str, depth_mm: float) -> None:
 def check_weld(job: Job) -> None:
     """A weld's own checks: the plunge depth, [reference], [design], the gain and the controller's numbers, and
     guards G1-G4 against the reference's forces (fswgen.kinds.weld)."""
-    path, lim = job.path, job["limits"]
+    path = job.path
     check_depth_in_limits(job, "process.initial_depth_mm", job["process"]["initial_depth_mm"])
     ref = job["reference"]
     kind = ref["kind"]
@@ -245,7 +246,8 @@ def check_weld(job: Job) -> None:
         nyquist = 0.5 / job["model"]["T_s"]
         if ref["frequency_Hz"] >= nyquist:
             raise JobError(path, "reference.frequency_Hz",
-                           f"must be below the Nyquist frequency 1 / (2 model.T_s) = {nyquist:g} Hz, got {ref['frequency_Hz']:g}")
+                           f"must be below the Nyquist frequency 1 / (2 model.T_s) = {nyquist:g} Hz,"
+                           f" got {ref['frequency_Hz']:g}")
     try:
         job.design()
     except DesignError as exc:
@@ -283,7 +285,8 @@ def _check_gain(job: Job) -> None:
     m = job["model"]
     kb1 = m["b1"] * _process_factor(job)
     if abs(kb1) < KB1_MIN:
-        raise JobError(job.path, "model.b1", f"|b1| v^alpha w^beta = {abs(kb1):.3g} is below {KB1_MIN:g}: eq. 27 divides"
+        raise JobError(job.path, "model.b1", f"|b1| v^alpha w^beta = {abs(kb1):.3g} is below {KB1_MIN:g}:"
+                       " eq. 27 divides"
                        f" by it and float32 rounding would exceed verify's u tolerance (eq. 16: b1 = 0.0122)")
     _check_gain_positive(job)
 

@@ -117,7 +117,8 @@ RULES = (
          "the depth limits are relative to the nominal path: a path that leaves the plate plane takes the tool"
          " into the plate whatever depth is commanded (end z = -150 mm ended 154 mm deep)"),
     Rule("P2", "robot.start_mm, robot.end_mm",
-         f"every coordinate within +-{COORD_MAX_MM:g} mm; path length in [{PATH_LENGTH_MIN_MM:g}, {PATH_LENGTH_MAX_MM:g}] mm",
+         f"every coordinate within +-{COORD_MAX_MM:g} mm;"
+         f" path length in [{PATH_LENGTH_MIN_MM:g}, {PATH_LENGTH_MAX_MM:g}] mm",
          "a bounded weld, in the robot's reach; the length bounds the samples of a run"),
     Rule("P3", "robot.approach_height_mm, robot.plate_tolerance_mm",
          "approach_height_mm above plate_tolerance_mm (unset: 0)",
@@ -139,15 +140,18 @@ RULES = (
          "the retract out of the metal is a depth change too; above the plate only the cell's speed limit applies"),
     Rule("G1", "guards.sensor_min_kN, robot.force_offset_kN",
          f"> 0 and > robot.force_offset_kN, and at most the lowest force the depth limits allow"
-         f" (F(depth_min) / force_model_factor; for a step test depth_min is its shallowest depth) less {FORCE_MARGIN_KN:g} kN",
+         " (F(depth_min) / force_model_factor; for a step test depth_min is its shallowest depth)"
+         f" less {FORCE_MARGIN_KN:g} kN",
          "a dead sensor (0 V reads force_offset_kN) must trip it; a lawful force must not"),
     Rule("G2", "guards.sensor_max_kN",
          f"at most {MACHINE_FORCE_MAX_KN:g} kN; at least the highest force the depth limits allow"
-         f" (F(depth_max) * force_model_factor; for a step test depth_max is its deepest depth) plus {FORCE_MARGIN_KN:g} kN,"
+         " (F(depth_max) * force_model_factor; for a step test depth_max is its deepest depth)"
+         f" plus {FORCE_MARGIN_KN:g} kN,"
          f" or {MACHINE_FORCE_MAX_KN:g} kN when that is lower",
          "no reading beyond the sensor's range is believed; a lawful force is not a sensor fault"),
     Rule("G3", "guards.force_abort_kN",
-         f"at least every reference value (a step test: F at its plunge depth and every depth level) plus {FORCE_MARGIN_KN:g} kN,"
+         "at least every reference value (a step test: F at its plunge depth and every depth level)"
+         f" plus {FORCE_MARGIN_KN:g} kN,"
          f" at most guards.sensor_max_kN and below"
          f" {MACHINE_FORCE_MAX_KN:g} kN",
          "the weld stops before the force leaves what the sensor measures, and not on the reference itself"),
@@ -357,18 +361,21 @@ def check_guards(job, force_range_kN: tuple[float, float], reference_values: lis
         raise EnvelopeError("guards.sensor_min_kN", f"{_num(smin)} kN: at most the lowest force {allow}"
                             f" ({lo:.4g} kN) less {FORCE_MARGIN_KN:g} kN = {lo - FORCE_MARGIN_KN:.4g} kN", "G1")
     if smax > MACHINE_FORCE_MAX_KN:
-        raise EnvelopeError("guards.sensor_max_kN", f"{_num(smax)} kN is beyond the machine's {MACHINE_FORCE_MAX_KN:g} kN"
+        raise EnvelopeError("guards.sensor_max_kN", f"{_num(smax)} kN is beyond the machine's"
+                            f" {MACHINE_FORCE_MAX_KN:g} kN"
                             " (the JR3's axial range)", "G2")
     need = min(hi + FORCE_MARGIN_KN, MACHINE_FORCE_MAX_KN)
     if smax < need:
         raise EnvelopeError("guards.sensor_max_kN", f"{_num(smax)} kN: at least the highest force {allow}"
-                            f" ({hi:.4g} kN) plus {FORCE_MARGIN_KN:g} kN, or {MACHINE_FORCE_MAX_KN:g} kN: {need:.4g} kN", "G2")
+                            f" ({hi:.4g} kN) plus {FORCE_MARGIN_KN:g} kN, or {MACHINE_FORCE_MAX_KN:g} kN:"
+                            f" {need:.4g} kN", "G2")
     key, top = max(reference_values, key=lambda kv: kv[1])
     if abort < top + FORCE_MARGIN_KN:
         raise EnvelopeError("guards.force_abort_kN", f"{_num(abort)} kN: at least the highest {meant} ({key}"
                             f" = {_num(top)} kN) plus {FORCE_MARGIN_KN:g} kN", "G3")
     if abort > smax:
-        raise EnvelopeError("guards.force_abort_kN", f"{_num(abort)} kN is above guards.sensor_max_kN ({_num(smax)} kN)", "G3")
+        raise EnvelopeError("guards.force_abort_kN",
+                            f"{_num(abort)} kN is above guards.sensor_max_kN ({_num(smax)} kN)", "G3")
     if not abort < MACHINE_FORCE_MAX_KN:
         raise EnvelopeError("guards.force_abort_kN", f"{_num(abort)} kN: must be below the machine's"
                             f" {MACHINE_FORCE_MAX_KN:g} kN (the JR3's axial range)", "G3")
@@ -377,7 +384,8 @@ def check_guards(job, force_range_kN: tuple[float, float], reference_values: lis
     T_s = job.T_s
     frozen_s = g["frozen_samples"] * T_s
     if frozen_s > FROZEN_TIME_MAX_S * (1.0 + 1e-12):
-        raise EnvelopeError("guards.frozen_samples", f"{g['frozen_samples']} samples of {_num(T_s)} s = {frozen_s:.4g} s:"
+        raise EnvelopeError("guards.frozen_samples", f"{g['frozen_samples']} samples of {_num(T_s)} s ="
+                            f" {frozen_s:.4g} s:"
                             f" a lost sensor must stop the weld within {FROZEN_TIME_MAX_S:g} s", "G4")
 
 

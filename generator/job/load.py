@@ -184,7 +184,8 @@ def _check_value(path, where, spec: Field, value):
     if kind is float and abs(value) > FLT32_MAX:
         raise JobError(path, where, f"{value:g} is beyond the robot's float32 num (max {FLT32_MAX:.7g})")
     if kind is float and 0.0 < abs(value) < FLT32_MIN_NORMAL:
-        raise JobError(path, where, f"{value:g} is below the robot's smallest normal float32 num ({FLT32_MIN_NORMAL:.7g})")
+        raise JobError(path, where,
+                       f"{value:g} is below the robot's smallest normal float32 num ({FLT32_MIN_NORMAL:.7g})")
     return value
 
 

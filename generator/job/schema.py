@@ -72,78 +72,83 @@ class Field:
     why: str = ""  # the reason for lo/hi, appended to a range refusal (an envelope rule)
 
 
-def F(default=REQUIRED, lo=None, hi=None, lo_open=False, hi_open=False, doc="", why=""):
+def Number(default=REQUIRED, lo=None, hi=None, lo_open=False, hi_open=False, doc="", why=""):
     return Field(float, default, lo, hi, lo_open, hi_open, None, doc, why)
 
 
-def I(default=REQUIRED, lo=None, hi=None, doc="", why=""):
+def Integer(default=REQUIRED, lo=None, hi=None, doc="", why=""):
     return Field(int, default, lo, hi, False, False, None, doc, why)
 
 
-def S(default=REQUIRED, choices=None, doc=""):
+def String(default=REQUIRED, choices=None, doc=""):
     return Field(str, default, None, None, False, False, choices, doc)
 
 
 #: the sections a job of any kind may use; a kind adds its own (ModuleKind.own_schema) to SCHEMA
 COMMON_SCHEMA: dict[str, dict[str, Field]] = {
     "job": {
-        "name": S(doc="job name, used in the log header: printable ASCII, 1-74 characters"),
-        "module": S(None, doc=(
+        "name": String(doc="job name, used in the log header: printable ASCII, 1-74 characters"),
+        "module": String(None, doc=(
             "deprecated, not used: the module is named after the job file (its stem, a RAPID identifier"
             " within the target's length limit), so a module saved back from the controller diffs against"
             " rapid_out/")),
-        "description": S("", doc="free text, copied into the module header: printable ASCII, at most 2000 characters"),
-        "target": S("irc5", choices=("irc5", "s4c"), doc="robot controller generation"),
+        "description": String("",
+                              doc="free text, copied into the module header: printable ASCII, at most 2000 characters"),
+        "target": String("irc5", choices=("irc5", "s4c"), doc="robot controller generation"),
         # the job-file reference lists each kind's ModuleKind.summary (fswgen.job.reference_doc)
-        "kind": S("weld", choices=kind_names(), doc="the module kind (fswgen.job.kind_registry)"),
+        "kind": String("weld", choices=kind_names(), doc="the module kind (fswgen.job.kind_registry)"),
     },
     "process": {
-        "v_mm_s": F(lo=2.0, hi=3.2, doc="traverse rate (the paper's modelled range)"),
-        "spindle_rpm": F(lo=1300.0, hi=1900.0, doc="spindle speed (the paper's modelled range)"),
-        "initial_depth_mm": F(doc="plunge depth reached before the traverse starts"),
+        "v_mm_s": Number(lo=2.0, hi=3.2, doc="traverse rate (the paper's modelled range)"),
+        "spindle_rpm": Number(lo=1300.0, hi=1900.0, doc="spindle speed (the paper's modelled range)"),
+        "initial_depth_mm": Number(doc="plunge depth reached before the traverse starts"),
     },
     "model": {
-        "file": S(None, doc="model file written by fswgen identify --out (path relative to the job)"),
-        "a1": F(-0.8476, doc="eq. 16"),
-        "a2": F(0.0477, doc="eq. 16"),
-        "b1": F(0.0122, doc="eq. 16"),
-        "b2": F(0.0, doc="eq. 16 drops Table 2's -2.57e-5"),
-        "nd": I(5, lo=0, hi=50, doc="communication delay, samples"),
-        "T_s": F(0.1, lo=0.0, hi=1.0, lo_open=True,
-                 doc="sample period; at least the target's cyclic ITimer minimum (0.1 s, safety envelope R1)"),
+        "file": String(None, doc="model file written by fswgen identify --out (path relative to the job)"),
+        "a1": Number(-0.8476, doc="eq. 16"),
+        "a2": Number(0.0477, doc="eq. 16"),
+        "b1": Number(0.0122, doc="eq. 16"),
+        "b2": Number(0.0, doc="eq. 16 drops Table 2's -2.57e-5"),
+        "nd": Integer(5, lo=0, hi=50, doc="communication delay, samples"),
+        "T_s": Number(0.1, lo=0.0, hi=1.0, lo_open=True,
+                      doc="sample period; at least the target's cyclic ITimer minimum (0.1 s, safety envelope R1)"),
     },
     "static": {
-        "C": F(6.18e-2, lo=0.0, lo_open=True, doc="eq. 6, with v in mm/s, w in krpm, d in mm, F in kN"),
-        "alpha": F(0.185, doc="eq. 6"),
-        "beta": F(-0.374, doc="eq. 6"),
-        "gamma": F(2.650, lo=0.0, lo_open=True, doc="eq. 6 and eq. 9: u = d^gamma"),
+        "C": Number(6.18e-2, lo=0.0, lo_open=True, doc="eq. 6, with v in mm/s, w in krpm, d in mm, F in kN"),
+        "alpha": Number(0.185, doc="eq. 6"),
+        "beta": Number(-0.374, doc="eq. 6"),
+        "gamma": Number(2.650, lo=0.0, lo_open=True, doc="eq. 6 and eq. 9: u = d^gamma"),
     },
     "filter": {
-        "R_kN2": F(lo=0.0, lo_open=True, doc="measurement variance (eq. 5)"),
-        "q_ratio": F(paper.KALMAN_Q_RATIO, lo=0.0, lo_open=True, hi=env.Q_RATIO_MAX, doc="Q = q_ratio * R",
-                     why="safety envelope N4: beyond, the filter gain is 1 to float32"),
-        "lambda_per_s": F(0.0, lo=0.0, doc="eq. 1; 0 = random walk"),
+        "R_kN2": Number(lo=0.0, lo_open=True, doc="measurement variance (eq. 5)"),
+        "q_ratio": Number(paper.KALMAN_Q_RATIO, lo=0.0, lo_open=True, hi=env.Q_RATIO_MAX, doc="Q = q_ratio * R",
+                          why="safety envelope N4: beyond, the filter gain is 1 to float32"),
+        "lambda_per_s": Number(0.0, lo=0.0, doc="eq. 1; 0 = random walk"),
     },
     "design": {
-        "tau_s": F(0.9, lo=0.0, lo_open=True, doc="real closed-loop pole time constant"),
-        "wn_rad_s": F(20.0, lo=0.0, lo_open=True, doc="natural frequency of the pole pair"),
-        "zeta": F(0.9, lo=0.0, lo_open=True, doc="damping ratio of the pole pair"),
+        "tau_s": Number(0.9, lo=0.0, lo_open=True, doc="real closed-loop pole time constant"),
+        "wn_rad_s": Number(20.0, lo=0.0, lo_open=True, doc="natural frequency of the pole pair"),
+        "zeta": Number(0.9, lo=0.0, lo_open=True, doc="damping ratio of the pole pair"),
         "poles": Field(list, None, doc="explicit poles [[re, im], ...] (3); overrides tau/wn/zeta"),
-        "preview_samples": I(0, lo=0, hi=50, doc="reference preview beyond r(k+1); nd removes the lag"),
-        "method": S(None, choices=("poles", "robust"), doc=(
+        "preview_samples": Integer(0, lo=0, hi=50, doc="reference preview beyond r(k+1); nd removes the lag"),
+        "method": String(None, choices=("poles", "robust"), doc=(
             "unset or poles: the gains place the poles of tau_s, wn_rad_s, zeta (or poles); robust: the gains"
             " of the fastest specification whose worst spectral radius over the robust plant set (the job's"
             " model and Table 2 runs 1-10, nd - 1..nd + 1, both hypotheses) stays at or below rho_max - 0.005"
             " (the search rule of reference/loop_analysis.py; tau_s, wn_rad_s and zeta are then not used)")),
-        "rho_max": F(None, lo=0.5, hi=1.0, hi_open=True, doc=(
+        "rho_max": Number(None, lo=0.5, hi=1.0, hi_open=True, doc=(
             "the robust check's bound on the spectral radius of every case (unset: 0.97, every mode's time"
             " constant at most 3.3 s); method robust designs for it, every weld module's header states the check")),
     },
     "limits": {
-        "depth_min_mm": F(SAFE_DEPTH_MIN_MM, lo=SAFE_DEPTH_MIN_MM, hi=SAFE_DEPTH_MAX_MM, doc="shallow depth limit (shoulder contact, section V); a job may narrow the paper's limits, never widen them"),
-        "depth_max_mm": F(SAFE_DEPTH_MAX_MM, lo=SAFE_DEPTH_MIN_MM, hi=SAFE_DEPTH_MAX_MM, doc="deep depth limit (section V)"),
-        "depth_rate_mm_s": F(SAFE_DEPTH_RATE_MM_S, lo=0.0, hi=SAFE_DEPTH_RATE_MM_S, lo_open=True, doc="depth rate limit, against tool breakage (section V)"),
-        "force_model_factor": F(None, lo=1.0, hi=4.0, doc=(
+        "depth_min_mm": Number(SAFE_DEPTH_MIN_MM, lo=SAFE_DEPTH_MIN_MM, hi=SAFE_DEPTH_MAX_MM,
+                               doc=("shallow depth limit (shoulder contact, section V); a job may narrow the paper's"
+                                    " limits, never widen them")),
+        "depth_max_mm": Number(SAFE_DEPTH_MAX_MM, lo=SAFE_DEPTH_MIN_MM, hi=SAFE_DEPTH_MAX_MM,
+                               doc="deep depth limit (section V)"),
+        "depth_rate_mm_s": Number(SAFE_DEPTH_RATE_MM_S, lo=0.0, hi=SAFE_DEPTH_RATE_MM_S, lo_open=True,
+                                  doc="depth rate limit, against tool breakage (section V)"),
+        "force_model_factor": Number(None, lo=1.0, hi=4.0, doc=(
             "how far the process's steady force at a depth may be from the model's, as a factor"
             " (unset: 1.5). A reference must lie in [F(depth_min) / factor, F(depth_max) * factor] with"
             " F(d) = (b1 + b2) / (1 + a1 + a2) * v^alpha w^beta * d^gamma, the force the controller's model"
@@ -152,30 +157,31 @@ COMMON_SCHEMA: dict[str, dict[str, Field]] = {
             " step-test model (eq. 16 alone would need 4.85 mm > 4.8 for 3.7 kN). Unset keeps the job hash.")),
     },
     "reference": {
-        "kind": S(choices=("constant", "steps", "sinusoid", "triangle", "table"), doc="reference force signal r(k), pre-programmed"),
-        "level_kN": F(None, lo=0.0, lo_open=True, doc="constant: the force"),
+        "kind": String(choices=("constant", "steps", "sinusoid", "triangle", "table"),
+                       doc="reference force signal r(k), pre-programmed"),
+        "level_kN": Number(None, lo=0.0, lo_open=True, doc="constant: the force"),
         "levels_kN": Field(list, None, doc="steps: the force of each segment"),
         "durations_s": Field(list, None, doc="steps: the duration of each segment (the last level holds)"),
-        "mean_kN": F(None, lo=0.0, lo_open=True, doc="sinusoid, triangle: mean force"),
-        "amplitude_kN": F(None, lo=0.0, doc="sinusoid, triangle: amplitude"),
-        "frequency_Hz": F(None, lo=0.0, lo_open=True, doc="sinusoid, triangle: frequency (below Nyquist)"),
-        "phase_deg": F(None, lo=-360.0, hi=360.0, doc="sinusoid, triangle: phase at k = 0 (default 0)"),
+        "mean_kN": Number(None, lo=0.0, lo_open=True, doc="sinusoid, triangle: mean force"),
+        "amplitude_kN": Number(None, lo=0.0, doc="sinusoid, triangle: amplitude"),
+        "frequency_Hz": Number(None, lo=0.0, lo_open=True, doc="sinusoid, triangle: frequency (below Nyquist)"),
+        "phase_deg": Number(None, lo=-360.0, hi=360.0, doc="sinusoid, triangle: phase at k = 0 (default 0)"),
         "values_kN": Field(list, None, doc="table: one force per sample (the last holds)"),
     },
     "plant": {
-        "hypothesis": S("filtered", choices=("filtered", "raw"), doc="what eq. 16 maps depth to"),
-        "seconds": F(15.0, lo=0.0, hi=3600.0, lo_open=True, doc="simulated weld duration"),
-        "seed": I(0, lo=0, hi=2**31 - 1, doc="noise seed (simulate --seed overrides)"),
-        "noise_std_kN": F(0.0, lo=0.0, doc="white sensor noise, standard deviation"),
-        "ripple_amplitude_kN": F(0.0, lo=0.0, doc="tool eccentricity at the spindle frequency"),
-        "ripple_phase_deg": F(0.0, doc="phase of the spindle ripple"),
-        "offset_kN": F(0.0, doc="constant force offset the model does not know"),
-        "gain_scale": F(1.0, lo=0.0, lo_open=True, doc="process gain / model gain"),
-        "surface_step_mm": F(0.0, lo=-10.0, hi=10.0, doc="the plate surface rises by this (deeper plunge)"),
-        "surface_step_at_mm": F(0.0, lo=0.0, doc="where along the weld the surface step is"),
-        "surface_slope_mm_per_mm": F(0.0, lo=-1.0, hi=1.0, doc="surface height change per mm along the weld"),
-        "thermal_drift_kN_per_s": F(0.0, doc="slow force drift as the plate heats"),
-        "sensor_range_kN": F(10.0, lo=0.0, lo_open=True, doc="the simulated sensor clips at +- this"),
+        "hypothesis": String("filtered", choices=("filtered", "raw"), doc="what eq. 16 maps depth to"),
+        "seconds": Number(15.0, lo=0.0, hi=3600.0, lo_open=True, doc="simulated weld duration"),
+        "seed": Integer(0, lo=0, hi=2**31 - 1, doc="noise seed (simulate --seed overrides)"),
+        "noise_std_kN": Number(0.0, lo=0.0, doc="white sensor noise, standard deviation"),
+        "ripple_amplitude_kN": Number(0.0, lo=0.0, doc="tool eccentricity at the spindle frequency"),
+        "ripple_phase_deg": Number(0.0, doc="phase of the spindle ripple"),
+        "offset_kN": Number(0.0, doc="constant force offset the model does not know"),
+        "gain_scale": Number(1.0, lo=0.0, lo_open=True, doc="process gain / model gain"),
+        "surface_step_mm": Number(0.0, lo=-10.0, hi=10.0, doc="the plate surface rises by this (deeper plunge)"),
+        "surface_step_at_mm": Number(0.0, lo=0.0, doc="where along the weld the surface step is"),
+        "surface_slope_mm_per_mm": Number(0.0, lo=-1.0, hi=1.0, doc="surface height change per mm along the weld"),
+        "thermal_drift_kN_per_s": Number(0.0, doc="slow force drift as the plate heats"),
+        "sensor_range_kN": Number(10.0, lo=0.0, lo_open=True, doc="the simulated sensor clips at +- this"),
     },
 }
 
@@ -187,52 +193,67 @@ COMMON_SCHEMA: dict[str, dict[str, Field]] = {
 # the depth, stops the traverse and retracts.
 _MACHINE_WHY = "the machine's force maximum, the JR3's axial range; safety envelope {}"
 COMMON_SCHEMA["guards"] = {
-    "sensor_min_kN": F(0.5, lo=0.0, hi=env.MACHINE_FORCE_MAX_KN, lo_open=True,
-                       doc="a reading below this is a sensor fault (no weld force is this low; envelope G1)",
-                       why="a dead sensor reading 0 must trip it; safety envelope G1"),
-    "sensor_max_kN": F(6.0, lo=0.0, hi=env.MACHINE_FORCE_MAX_KN, lo_open=True,
-                       doc="a reading above this is a sensor fault (JR3 axial range 6 kN; envelope G2)",
-                       why=_MACHINE_WHY.format("G2")),
-    "force_abort_kN": F(5.5, lo=0.0, hi=env.MACHINE_FORCE_MAX_KN, lo_open=True, hi_open=True,
-                        doc="a force above this stops the weld and retracts (envelope G3)",
-                        why=_MACHINE_WHY.format("G3")),
-    "frozen_samples": I(10, lo=2, hi=round(env.FROZEN_TIME_MAX_S / env.ITIMER_CYCLIC_MIN_S),
-                        doc="this many identical readings in a row: the sensor is lost (at most 1 s; envelope G4)",
-                        why="frozen_samples * T_s at most 1 s at the 0.1 s ITimer minimum; safety envelope G4"),
-    "late_sample_s": F(0.05, lo=0.0, hi=1.0, lo_open=True, doc="a sample that starts this late counts as a trap overrun"),
+    "sensor_min_kN": Number(0.5, lo=0.0, hi=env.MACHINE_FORCE_MAX_KN, lo_open=True,
+                            doc="a reading below this is a sensor fault (no weld force is this low; envelope G1)",
+                            why="a dead sensor reading 0 must trip it; safety envelope G1"),
+    "sensor_max_kN": Number(6.0, lo=0.0, hi=env.MACHINE_FORCE_MAX_KN, lo_open=True,
+                            doc="a reading above this is a sensor fault (JR3 axial range 6 kN; envelope G2)",
+                            why=_MACHINE_WHY.format("G2")),
+    "force_abort_kN": Number(5.5, lo=0.0, hi=env.MACHINE_FORCE_MAX_KN, lo_open=True, hi_open=True,
+                             doc="a force above this stops the weld and retracts (envelope G3)",
+                             why=_MACHINE_WHY.format("G3")),
+    "frozen_samples": Integer(10, lo=2, hi=round(env.FROZEN_TIME_MAX_S / env.ITIMER_CYCLIC_MIN_S),
+                              doc=("this many identical readings in a row: the sensor is lost (at most 1 s;"
+                                   " envelope G4)"),
+                              why="frozen_samples * T_s at most 1 s at the 0.1 s ITimer minimum; safety envelope G4"),
+    "late_sample_s": Number(0.05, lo=0.0, hi=1.0, lo_open=True,
+                            doc="a sample that starts this late counts as a trap overrun"),
 }
 
 COMMON_SCHEMA["robot"] = {
     "log_required": Field(bool, True, doc="true: no log file, no weld; false: weld without a log"),
-    "force_signal": S(contract.FORCE_SIGNAL_DEFAULT, doc="analog input (AInput) of the axial force sensor (a RAPID identifier)"),
-    "force_scale_kN_per_V": F(1.0, doc="force = scale * AInput + offset; must not be 0"),
-    "force_offset_kN": F(0.0, doc="force = scale * AInput + offset"),
-    "corr_axis": S("z", choices=("x", "y", "z"), doc="path-correction axis of the depth; the envelope requires z (T2)"),
-    "corr_sign": I(-1, lo=-1, hi=1, doc="offset = corr_sign * (d - d0) along corr_axis; the envelope requires -1 (T2)"),
-    "corr_mode": S("absolute", choices=("absolute", "incremental"),
-                   doc="CorrWrite gets the total offset (absolute) or the change since the last sample"),
-    "tool": S("tool0", doc="tooldata name"),
-    "wobj": S("wobj0", doc="wobjdata name"),
-    "start_mm": Field(list, [0.0, 0.0, 0.0], doc="weld start on the plate surface [x, y, z], work object (z up, out of the plate)"),
-    "end_mm": Field(list, [200.0, 0.0, 0.0], doc="weld end on the plate surface, same z as start_mm; path 1-2000 mm (envelope P1, P2)"),
-    "orient_quat": Field(list, [0.0, 1.0, 0.0, 0.0], doc="tool orientation [q1, q2, q3, q4] (unit quaternion; tool z within 3 deg of -z, envelope T1)"),
-    "robconf": Field(list, [0, 0, 0, 0], doc="robot configuration [cf1, cf4, cf6, cfx] (confdata): integers, cf1, cf4, cf6 quadrants -4..3, cfx 0..7"),
-    "approach_height_mm": F(5.0, lo=0.0, hi=100.0, lo_open=True, doc="approach/retract point above the surface"),
+    "force_signal": String(contract.FORCE_SIGNAL_DEFAULT,
+                           doc="analog input (AInput) of the axial force sensor (a RAPID identifier)"),
+    "force_scale_kN_per_V": Number(1.0, doc="force = scale * AInput + offset; must not be 0"),
+    "force_offset_kN": Number(0.0, doc="force = scale * AInput + offset"),
+    "corr_axis": String("z", choices=("x", "y", "z"),
+                        doc="path-correction axis of the depth; the envelope requires z (T2)"),
+    "corr_sign": Integer(-1, lo=-1, hi=1,
+                         doc="offset = corr_sign * (d - d0) along corr_axis; the envelope requires -1 (T2)"),
+    "corr_mode": String("absolute", choices=("absolute", "incremental"),
+                        doc="CorrWrite gets the total offset (absolute) or the change since the last sample"),
+    "tool": String("tool0", doc="tooldata name"),
+    "wobj": String("wobj0", doc="wobjdata name"),
+    "start_mm": Field(list, [0.0, 0.0, 0.0],
+                      doc="weld start on the plate surface [x, y, z], work object (z up, out of the plate)"),
+    "end_mm": Field(list, [200.0, 0.0, 0.0],
+                    doc="weld end on the plate surface, same z as start_mm; path 1-2000 mm (envelope P1, P2)"),
+    "orient_quat": Field(list, [0.0, 1.0, 0.0, 0.0],
+                         doc=("tool orientation [q1, q2, q3, q4] (unit quaternion; tool z within 3 deg of -z, envelope"
+                              " T1)")),
+    "robconf": Field(list, [0, 0, 0, 0],
+                     doc=("robot configuration [cf1, cf4, cf6, cfx] (confdata): integers, cf1, cf4, cf6 quadrants"
+                          " -4..3, cfx 0..7")),
+    "approach_height_mm": Number(5.0, lo=0.0, hi=100.0, lo_open=True, doc="approach/retract point above the surface"),
     # unset, not 0, by default: an unset key stays out of the job's hash, so modules of jobs without it keep theirs
-    "plate_tolerance_mm": F(None, lo=0.0, hi=50.0, doc=(
+    "plate_tolerance_mm": Number(None, lo=0.0, hi=50.0, doc=(
         "how far the plate's surface may lie above the path's z (its thickness and the fixture's tolerance);"
         " unset: 0. The approach point must lie above it (envelope P3)")),
-    "travel_speed_mm_s": F(50.0, lo=0.0, hi=250.0, lo_open=True, doc="speed to the approach point"),
-    "plunge_speed_mm_s": F(0.5, lo=0.0, hi=SAFE_DEPTH_RATE_MM_S, lo_open=True,
-                           doc="plunge from the approach point to d0; at most limits.depth_rate_mm_s (envelope S1)",
-                           why="the depth-rate limit; safety envelope S1"),
-    "dwell_s": F(3.0, lo=0.0, hi=60.0, doc="dwell at d0 before the traverse"),
-    "retract_speed_mm_s": F(5.0, lo=0.0, hi=env.RETRACT_ABOVE_PLATE_MAX_MM_S, lo_open=True,
-                            doc="retract to the approach height, once above the plate (in it: the depth rate; envelope S2)",
-                            why="the cell's speed above the plate; safety envelope S2"),
-    "log_device": S(None, doc="file device; default HOME: on irc5, required on s4c"),
-    "log_file": S(None, doc="log file name without / \\ : or quotes; default <job.name>.csv; at most 50 characters (envelope L1)"),
-    "entry": S(None, doc=(
+    "travel_speed_mm_s": Number(50.0, lo=0.0, hi=250.0, lo_open=True, doc="speed to the approach point"),
+    "plunge_speed_mm_s": Number(0.5, lo=0.0, hi=SAFE_DEPTH_RATE_MM_S, lo_open=True,
+                                doc=("plunge from the approach point to d0; at most limits.depth_rate_mm_s"
+                                     " (envelope S1)"),
+                                why="the depth-rate limit; safety envelope S1"),
+    "dwell_s": Number(3.0, lo=0.0, hi=60.0, doc="dwell at d0 before the traverse"),
+    "retract_speed_mm_s": Number(5.0, lo=0.0, hi=env.RETRACT_ABOVE_PLATE_MAX_MM_S, lo_open=True,
+                                 doc=("retract to the approach height, once above the plate (in it: the depth rate;"
+                                      " envelope S2)"),
+                                 why="the cell's speed above the plate; safety envelope S2"),
+    "log_device": String(None, doc="file device; default HOME: on irc5, required on s4c"),
+    "log_file": String(None,
+                       doc=("log file name without / \\ : or quotes; default <job.name>.csv; at most 50 characters"
+                            " (envelope L1)")),
+    "entry": String(None, doc=(
         "the module's entry routine, the one PROC the cell's main program calls (default"
         f" {contract.ENTRY_PREFIX['weld']}<file stem> for a weld, {contract.ENTRY_PREFIX['steptest']}<file stem>"
         " for a step test)")),

@@ -6,7 +6,7 @@ rate limited, and logs the force; fswgen.reference.steptest is what it must log.
 
 from __future__ import annotations
 
-from fswgen.job.schema import F, Field
+from fswgen.job.schema import Field, Number
 from fswgen.kinds.base import ModuleKind
 
 
@@ -19,8 +19,8 @@ class StepTest(ModuleKind):
     own_schema = {"steptest": {
         "depth_levels_mm": Field(list, [4.191, 4.454, 4.716, 4.454, 4.191], doc="depth of each segment"),
         "durations_s": Field(list, [10.0, 10.0, 10.0, 10.0, 10.0], doc="duration of each segment"),
-        "T_s": F(0.1, lo=0.0, hi=1.0, lo_open=True,
-                 doc="sample period of the log; at least the cyclic ITimer minimum (envelope R1)"),
+        "T_s": Number(0.1, lo=0.0, hi=1.0, lo_open=True,
+                      doc="sample period of the log; at least the cyclic ITimer minimum (envelope R1)"),
     }}
     # the step test plunges open loop: its guards are the sensor range and the force maximum
     unused_keys = frozenset({("guards", "frozen_samples"), ("guards", "late_sample_s")})

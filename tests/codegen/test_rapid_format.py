@@ -187,7 +187,8 @@ def test_scan_finds_case_insensitive_duplicates():
 
 def test_scan_returns_declared_names_and_ignores_strings_and_comments():
     code = _mod('  ! VAR num x; endif\n  CONST string S := "VAR num x; ENDIF";\n'
-                "  PROC Main2()\n    FOR i FROM 1 TO 2 DO\n    ENDFOR\n    FOR i FROM 1 TO 2 DO\n    ENDFOR\n  ENDPROC\n"
+                "  PROC Main2()\n    FOR i FROM 1 TO 2 DO\n    ENDFOR\n"
+                "    FOR i FROM 1 TO 2 DO\n    ENDFOR\n  ENDPROC\n"
                 "  FUNC num F(num k)\n    RETURN k;\n  ENDFUNC\n")
     assert scan_identifiers(code) == {"m": "M", "s": "S", "main2": "Main2", "f": "F"}
 

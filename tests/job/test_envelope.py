@@ -1,6 +1,7 @@
-"""The safety envelope (issue 9, Deliver 1): every rule refuses a job outside it when the job is loaded.
+"""The safety envelope: every rule refuses a job outside it when the job is loaded.
 
-Each finding of issue 9 is a case here (exit 2, one line naming the file, the key and the rule), each
+Each way a job the loader once accepted could harm the cell (FINDINGS) is a case here (exit 2, one line
+naming the file, the key and the rule), each
 rule accepts its boundary and refuses just beyond it, the shipped jobs stay accepted, and
 docs/robot.md states the rules generator/job/envelope.py enforces.
 """
@@ -86,7 +87,7 @@ def cli_refused(capsys, tmp_path: Path, raw_or_text, *needles: str) -> str:
     return err
 
 
-# --------------------------------------------------------------------------- the findings of issue 9
+# --------------------------------------------------------------------------- jobs once accepted that harm the cell
 FINDINGS = [
     # 1. the path leaves the plate plane (step test and weld)
     ("steptest path into the plate", job_with(STEP1, robot={"end_mm": [200.0, 0.0, -150.0]}), "robot.end_mm", "P1"),
@@ -103,7 +104,8 @@ FINDINGS = [
     # 4. guards switched off
     ("sensor_min -10", job_with(FIG7, guards={"sensor_min_kN": -10.0}), "guards.sensor_min_kN", "G1"),
     ("sensor_max 10", job_with(FIG7, guards={"sensor_max_kN": 10.0}), "guards.sensor_max_kN", "G2"),
-    ("force_abort 10", job_with(FIG7, guards={"sensor_max_kN": 6.0, "force_abort_kN": 10.0}), "guards.force_abort_kN", "G3"),
+    ("force_abort 10", job_with(FIG7, guards={"sensor_max_kN": 6.0, "force_abort_kN": 10.0}),
+     "guards.force_abort_kN", "G3"),
     ("frozen_samples 100", job_with(FIG7, guards={"frozen_samples": 100}), "guards.frozen_samples", "G4"),
     ("dead sensor reads the offset", job_with(FIG7, robot={"force_offset_kN": 0.6}), "guards.sensor_min_kN", "G1"),
     # 5. sample period below the cyclic ITimer minimum
@@ -275,7 +277,8 @@ BOUNDARIES = [
      job_with(STEP1, robot={"end_mm": [200.0, 0.0, -0.0101]})),
     ("P2", "robot.end_mm[0]", job_with(FIG7, robot={"start_mm": [4800.0, 0.0, 0.0], "end_mm": [5000.0, 0.0, 0.0]}),
      job_with(FIG7, robot={"start_mm": [4800.0, 0.0, 0.0], "end_mm": [5000.001, 0.0, 0.0]})),
-    ("P2", "robot.start_mm[1]", job_with(FIG7, robot={"start_mm": [0.0, -5000.0, 0.0], "end_mm": [200.0, -5000.0, 0.0]}),
+    ("P2", "robot.start_mm[1]",
+     job_with(FIG7, robot={"start_mm": [0.0, -5000.0, 0.0], "end_mm": [200.0, -5000.0, 0.0]}),
      job_with(FIG7, robot={"start_mm": [0.0, -5000.001, 0.0], "end_mm": [200.0, -5000.0, 0.0]})),
     ("P2", "robot.end_mm", job_with(FIG7, robot={"end_mm": [2000.0, 0.0, 0.0]}),
      job_with(FIG7, robot={"end_mm": [2000.001, 0.0, 0.0]})),
@@ -323,12 +326,14 @@ BOUNDARIES = [
     ("R1", "model.T_s", job_with(FIG7, job={"target": "s4c"}, robot={"log_device": "ram1disk:"}, model={"T_s": 0.1}),
      job_with(FIG7, job={"target": "s4c"}, robot={"log_device": "ram1disk:"}, model={"T_s": 0.0999})),
     ("R1", "steptest.T_s", job_with(STEP1, steptest={"T_s": 0.1}), job_with(STEP1, steptest={"T_s": 0.0999})),
-    ("N2", "reference.levels_kN", job_with(FIG8, reference={"levels_kN": [3.4, 4.0] * 500, "durations_s": [0.1] * 1000}),
+    ("N2", "reference.levels_kN",
+     job_with(FIG8, reference={"levels_kN": [3.4, 4.0] * 500, "durations_s": [0.1] * 1000}),
      job_with(FIG8, reference={"levels_kN": [3.4, 4.0] * 500 + [3.4], "durations_s": [0.1] * 1001})),
     ("N2", "steptest.depth_levels_mm",
      job_with(STEP1, steptest={"depth_levels_mm": [4.4, 4.5] * 500, "durations_s": [0.05] * 1000}),
      job_with(STEP1, steptest={"depth_levels_mm": [4.4, 4.5] * 500 + [4.4], "durations_s": [0.05] * 1001})),
-    ("N3", "reference.values_kN", job_with(FIG7, reference={"kind": "table", "level_kN": None, "values_kN": [3.7] * 10000}),
+    ("N3", "reference.values_kN",
+     job_with(FIG7, reference={"kind": "table", "level_kN": None, "values_kN": [3.7] * 10000}),
      job_with(FIG7, reference={"kind": "table", "level_kN": None, "values_kN": [3.7] * 10001})),
     ("L1", "robot.log_file", job_with(FIG7, robot={"log_file": "x" * 46 + ".csv"}),
      job_with(FIG7, robot={"log_file": "x" * 47 + ".csv"})),
@@ -370,7 +375,8 @@ def test_schema_bounds_of_the_envelope_give_the_reason():
     assert "safety envelope G2" in refused(job_with(FIG7, guards={"sensor_max_kN": 10.0}), "guards.sensor_max_kN")
     assert "safety envelope G4" in refused(job_with(FIG7, guards={"frozen_samples": 11}), "guards.frozen_samples")
     assert "safety envelope S1" in refused(job_with(FIG7, robot={"plunge_speed_mm_s": 5.0}), "robot.plunge_speed_mm_s")
-    assert "safety envelope S2" in refused(job_with(FIG7, robot={"retract_speed_mm_s": 251.0}), "robot.retract_speed_mm_s")
+    too_fast = job_with(FIG7, robot={"retract_speed_mm_s": 251.0})
+    assert "safety envelope S2" in refused(too_fast, "robot.retract_speed_mm_s")
 
 
 def test_sample_count_bound_holds_for_every_accepted_job():

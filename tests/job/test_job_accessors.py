@@ -65,7 +65,8 @@ def test_derived_values_of_the_paper_jobs():
     assert weld.T_s == 0.1 and step.T_s == 0.1  # section III: T = 0.1 s
     assert weld.initial_depth_mm == 4.5
     # a step test without process.initial_depth_mm plunges to its first segment's depth (Table 1's run 1)
-    assert step["process"]["initial_depth_mm"] is None and step.initial_depth_mm == step["steptest"]["depth_levels_mm"][0]
+    assert step["process"]["initial_depth_mm"] is None
+    assert step.initial_depth_mm == step["steptest"]["depth_levels_mm"][0]
     assert weld.log_file == "fig7_constant.csv"  # <job.name>.csv
     assert weld.limits.depth_min_mm == paper.DEPTH_MIN_MM and weld.limits.depth_max_mm == paper.DEPTH_MAX_MM
     assert weld.plunge_speed_mm_s <= weld.limits.depth_rate_mm_s
