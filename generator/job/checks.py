@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from fswgen.job import envelope as env
+import fswgen.job.envelope as env
 from fswgen.job.envelope import EnvelopeError
 from fswgen.job.job import Job
 from fswgen.job.schema import DEFAULT_FORCE_MODEL_FACTOR, KB1_MIN, REFERENCE_KEYS, REFERENCE_OPTIONAL, JobError

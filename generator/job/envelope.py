@@ -443,13 +443,3 @@ def for_job(job) -> Envelope:
         machine_force_max_kN=MACHINE_FORCE_MAX_KN, **job.module_kind.envelope_bounds(job),
     )
 
-
-def weld_bounds(job) -> dict:
-    """The weld's fields of Envelope: the force range the depth limits allow, the guards, the frozen-sensor time."""
-    from fswgen.job import force_range_kN
-
-    g = job["guards"]
-    lo, hi = force_range_kN(job)
-    return dict(force_min_kN=lo, force_max_kN=hi, sensor_min_kN=g["sensor_min_kN"], sensor_max_kN=g["sensor_max_kN"],
-                force_abort_kN=g["force_abort_kN"], frozen_samples=g["frozen_samples"],
-                frozen_time_s=g["frozen_samples"] * job.T_s)

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from fswgen.job import envelope as env
+import fswgen.job.envelope as env
 from fswgen.job.kind_registry import kind_names, module_kinds
 from fswgen.project import JOBS_DIR, SHIPPED_LABEL_DIR, shown
 from fswgen.reference import module_contract as contract

@@ -40,9 +40,13 @@ class Weld(ModuleKind):
 
     def envelope_bounds(self, job) -> dict:
         """The force guards' bounds (the depth limits' steady forces, the sensor range, the frozen-sensor time)."""
-        from fswgen.job.envelope import weld_bounds
+        from fswgen.job.checks import force_range_kN
 
-        return weld_bounds(job)
+        g = job.guards
+        lo, hi = force_range_kN(job)
+        return dict(force_min_kN=lo, force_max_kN=hi, sensor_min_kN=g.sensor_min_kN, sensor_max_kN=g.sensor_max_kN,
+                    force_abort_kN=g.force_abort_kN, frozen_samples=g.frozen_samples,
+                    frozen_time_s=g.frozen_samples * job.T_s)
 
     def header_lines(self, job) -> list[str]:
         """The robust verdict: worst rho over the plants of fswgen design --robust, delay margin and Ms."""
