@@ -97,12 +97,23 @@ def test_same_input_same_bytes_and_no_timestamp():
     assert not re.search(r"20\d\d-\d\d-\d\d|\d\d:\d\d:\d\d", a)
 
 
-def test_init_is_controller_start():
-    text = render(load_job("fig7_constant"))
-    init = text.split("  LOCAL PROC InitCtrl()\n")[1].split("  ENDPROC")[0]
-    for stmt in ("u0 := Pow(D0, GAMMA);", "uh{i} := u0;", "r_n := RefAt(PREVIEW);", "r_0 := RefAt(PREVIEW - 1);",
-                 "r_1 := RefAt(PREVIEW - 2);", "r_2 := 0;", "d_prev := D0;", "k := 0;", "e1_1 := 0;", "e_2 := 0;"):
-        assert f"    {stmt}\n" in init, stmt
+def test_the_modules_first_samples_are_the_reference_models():
+    # InitCtrl is Controller.start: in the interpreter on the job's plant, the module logs at k = 0.. what the
+    # float32 reference model logs (the history u0 = D0^gamma, the error history, d_prev = D0)
+    from fswgen.analysis.logs import parse_log
+    from fswgen.reference.cell import run_cell
+    from fswgen.reference.f32 import numtostr
+    from fswgen.reference.rapid import load_program
+
+    job = load_job("fig7_constant")
+    run = run_cell(load_program(render(job), "fig7_constant.mod"), job.wiring(), job.plant(),
+                   devices=job.file_devices())
+    log = parse_log(run.result.files[job.log_file], job.log_file)
+    columns = job.module_kind.log_columns
+    reference = job.module_kind.reference_model(job, 20)
+    for c in ("F_hat_kN", "r_kN", "e1_kN", "e_kN", "u", "d_cmd_mm", "limited"):
+        expected = [float(numtostr(row[columns.index(c)], LOG_DECIMALS[c])) for row in reference]
+        assert log.column(c)[:20] == expected, c
 
 
 def test_log_header_columns_decimals_and_string_lengths():
