@@ -17,6 +17,7 @@ from fswgen.rapid_format import MAX_STRING, TARGETS, RapidFormatError, check_ide
 from fswgen.reference import module_contract as contract
 from fswgen.reference import reference_signals as refs
 
+
 class RenderError(RuntimeError):
     """The templates produced something that is not valid RAPID for the target (a generator bug)."""
 

@@ -8,12 +8,10 @@ name and string a job supplies for the target: a bad one is a JobError naming
 the key); the rendered text is then scanned and every identifier in it checked
 again (length per target, reserved words, case-insensitive uniqueness).
 
-Contract with reference/tracking_controller.py: the weld module's constants are
-``ControllerParams.literals()`` under the same names, its TRAP performs
-``Controller.step`` statement by statement in float32. What the module promises
-beyond the code (constant comments, log columns and decimals, ``# key`` lines,
-names, fault messages, pendant texts) is fswgen.reference.module_contract,
-which the templates read as ``contract``; nothing here restates it.
+What a module promises beyond the code (constant comments, log columns and
+decimals, ``# key`` lines, names, fault messages, pendant texts) is
+fswgen.reference.module_contract, which the templates read as ``contract``;
+nothing here restates it.
 """
 
 from __future__ import annotations
