@@ -214,8 +214,8 @@ class Job:
 
     def resolved_hash(self, simulation: bool = False) -> str:
         """The module's hash: the resolved sections the generated code depends on (not the kind's
-        simulation_sections);
-        with simulation=True the hash of those sections, the simulated process the module is checked against."""
+        simulation_sections); with simulation=True the hash of those sections, the simulated process the module is
+        checked against."""
         sim = self.module_kind.simulation_sections
         part = {s: sec for s, sec in self.resolved().items() if (s in sim) == simulation}
         text = json.dumps(part, sort_keys=True, separators=(",", ":"))
