@@ -69,6 +69,16 @@ LOG_INT_DIGITS = 7
 Y_LOGGABLE_KN = 1e6
 Y_UNREADABLE_KN = -999999.0
 
+# --------------------------------------------------------------------------- the traverse and the correction check
+#: the longest a traverse segment lasts, s. Whether ClearPath in the guard's TRAP ends the interrupted
+#: MoveL or lets it resume toward its target after StartMove is not documented (docs/robot.md); the
+#: entry routine tests the fault between segments, so under either reading the tool leaves the weld
+#: path within one segment of the fault.
+TRAVERSE_SEGMENT_S = 1.0
+#: the path-correction guard's tolerance (the module's CORR_TOL), mm: above the float32 rounding an
+#: incremental robot's sum of corrections gathers over a weld, far below any depth that matters (fault 4)
+CORR_TOL_MM = 0.001
+
 # --------------------------------------------------------------------------- faults and the teach pendant
 #: the log's ``fault`` column: why the weld (or step test) stopped at this sample
 FAULT_NONE = 0

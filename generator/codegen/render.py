@@ -21,6 +21,7 @@ import textwrap
 import jinja2
 
 from fswgen.reference import module_contract as contract
+from fswgen.reference.module_contract import CORR_TOL_MM, TRAVERSE_SEGMENT_S
 from fswgen.reference.steptest import StepSchedule
 
 from fswgen import __version__, project
@@ -175,13 +176,6 @@ def _robot(job: Job, target: str) -> dict:
     }
 
 
-#: the longest a traverse segment lasts, s. Whether ClearPath in the guard's TRAP ends the interrupted
-#: MoveL or lets it resume toward its target after StartMove is not documented (docs/robot.md); the
-#: entry routine tests the fault between segments, so under either reading the tool leaves the weld
-#: path within one segment of the fault.
-TRAVERSE_SEGMENT_S = 1.0
-
-
 def traverse_segments(job: Job) -> int:
     """TRAV_N: the fewest equal segments of at most TRAVERSE_SEGMENT_S the traverse takes."""
     import math
@@ -213,11 +207,6 @@ def _cell_common(job: Job, ctx: dict) -> None:
 def plunge_speed_mm_s(job: Job) -> float:
     """The speed of the plunge and of the retract out of the plate: within the depth rate limit."""
     return job.plunge_speed_mm_s
-
-
-#: the path-correction guard's tolerance, mm: above the float32 rounding an incremental robot's sum
-#: of corrections gathers over a weld, far below any depth that matters (fault 4)
-CORR_TOL_MM = 0.001
 
 
 def _checked_string(job: Job, key: str, text: str) -> str:

@@ -151,6 +151,27 @@ def test_log_keys_columns_decimals_and_names_in_each_module(name):
     assert f"CONNECT {interrupt} WITH {trap};" in text and f"ITimer T_S, {interrupt};" in text
 
 
+def _const_value(text: str, name: str) -> str:
+    m = re.search(rf"CONST \w+ {name} := ([^;]*);", text)
+    assert m, f"no CONST {name}"
+    return m.group(1)
+
+
+@pytest.mark.parametrize("name", sorted(MODULES))
+def test_correction_tolerance_and_traverse_segments_are_the_contracts(name):
+    """The module's CorrRead tolerance is the contract's, and no traverse segment lasts longer than the
+    contract's TRAVERSE_SEGMENT_S (the segment's length at the weld speed, from the module's own numbers)."""
+    text = MODULES[name]
+    if "incremental" in name:  # an absolute robot's CorrRead must equal the offset exactly: no tolerance
+        assert float(_const_value(text, "CORR_TOL")) == contract.CORR_TOL_MM
+    step_mm = math.hypot(*(float(_const_value(text, f"TRAV_D{axis}")) for axis in "XYZ"))
+    v_weld = float(_const_value(text, "V_WELD").strip("[]").split(",")[0])
+    n = int(_const_value(text, "TRAV_N"))
+    assert step_mm / v_weld <= contract.TRAVERSE_SEGMENT_S + 1e-6
+    # the fewest segments: one fewer would be longer than the contract allows
+    assert n == 1 or step_mm * n / (n - 1) / v_weld > contract.TRAVERSE_SEGMENT_S
+
+
 @pytest.mark.parametrize("name", sorted(p.name for p in RAPID_OUT.glob("*.mod")))
 def test_default_names_of_the_shipped_modules(name):
     job = load_job(Path(name).stem)
