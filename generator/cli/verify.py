@@ -35,26 +35,5 @@ def cmd_verify(args) -> int:
         for m, exc in stopped:
             print(f"FAIL {m}: the module stopped: {exc}")
         for r in reports:
-            parts = [s.name.replace("_", " ") for s in r.stages if ":" not in s.name]
-            for prefix, label in (("replay:", "recorded-force cases"), ("guard:", "guard cases")):
-                n_cases = sum(1 for s in r.stages if s.name.startswith(prefix))
-                if n_cases:
-                    parts.append(f"{n_cases} {label}")
-            named = ", ".join(parts)
-            bad = [s.name.replace("_", " ") for s in r.stages if not s.ok and ":" not in s.name]
-            for prefix, label in (("replay:", "recorded-force cases"), ("guard:", "guard cases")):
-                n_bad = sum(1 for s in r.stages if s.name.startswith(prefix) and not s.ok)
-                if n_bad:
-                    bad.append(f"{n_bad} {label}")
-            stages = f"{named} bit-exact" if r.ok or not bad else f"DIFFERS in {', '.join(bad)}"
-            f64 = ""
-            if r.float64:
-                f64 = "; float64 " + ("within tolerance" if all(v["ok"] for v in r.float64.values()) else "OUT OF TOLERANCE")
-            # the nominal weld's samples (a stage with slow traps may take more: the segments wait for them)
-            n = next((s.samples for s in r.stages if s.name == "closed_loop"), max((s.samples for s in r.stages), default=0))
-            print(f"{'ok  ' if r.ok else 'FAIL'} {r.module}: {n} samples; {stages}{f64}; {r.overruns} overrun(s)")
-            for note in r.notes:
-                print(f"     note: {note}")
-            if not r.ok:
-                print(f"     first difference: {r.first_problem()}")
+            print("\n".join(r.lines()))
     return 0 if all(r.ok for r in reports) and not stopped else 1

@@ -85,7 +85,8 @@ def load_gates(pyproject: Path | None, shown: str = "pyproject.toml") -> Gates:
             raise ReviewError(f"{shown}: {where}.{key}: unknown key (known: {', '.join(GATE_KEYS)})")
     if "robust" in table:
         if table["robust"] not in ROBUST_GATES:
-            raise ReviewError(f"{shown}: {where}.robust: must be one of {', '.join(ROBUST_GATES)}; got {table['robust']!r}")
+            raise ReviewError(f"{shown}: {where}.robust: must be one of {', '.join(ROBUST_GATES)};"
+                              f" got {table['robust']!r}")
         gates.robust = table["robust"]
     if "verify" in table:
         if not isinstance(table["verify"], bool):
@@ -97,7 +98,8 @@ def load_gates(pyproject: Path | None, shown: str = "pyproject.toml") -> Gates:
             raise ReviewError(f"{shown}: {where}.{key}: must be a table of metric = number")
         for metric, bound in sub.items():
             if metric not in METRIC_LABELS:
-                raise ReviewError(f"{shown}: {where}.{key}.{metric}: unknown metric (known: {', '.join(METRIC_LABELS)})")
+                raise ReviewError(f"{shown}: {where}.{key}.{metric}: unknown metric"
+                                  f" (known: {', '.join(METRIC_LABELS)})")
             if isinstance(bound, bool) or not isinstance(bound, (int, float)) or not math.isfinite(bound) or bound < 0:
                 raise ReviewError(f"{shown}: {where}.{key}.{metric}: must be a number >= 0, got {bound!r}")
         setattr(gates, key, {m: float(b) for m, b in sub.items()})
@@ -277,6 +279,7 @@ class Side:
 def evaluate(root: Path, path: str, where: str, committed: str | None, full: bool = True) -> Side:
     """Load, render, design and simulate a job inside `root` (its revision's files); only load unless full."""
     from fswgen.codegen.render import render
+    from fswgen.verification.stages import closes_the_loop
 
     side = Side(path, committed=committed)
     with _cwd(root):
@@ -285,7 +288,7 @@ def evaluate(root: Path, path: str, where: str, committed: str | None, full: boo
             side.job = job
             if full:
                 side.module = render(job)
-            if full and job.kind == "weld":
+            if full and closes_the_loop(job):  # a design to show and a loop to simulate
                 side.design = design_summary(job)
                 side.metrics, side.trace = behaviour(job)
         except JobError as exc:
@@ -669,7 +672,8 @@ def markdown(rep: dict) -> str:
             out += ["", f"| simulated behaviour (seed {seed}) | before | after | change |", "|---|---|---|---|"]
             out += [f"| {_md(n)} | {b} | {a} | {c} |" for n, b, a, c in rows]
         if e["verify"]:
-            out += ["", f"verify (the new module): {e['verify']}" + ("" if e["verify"] == "ok" else f": {_md(e['verify_text'])}")]
+            why = "" if e["verify"] == "ok" else f": {_md(e['verify_text'])}"
+            out += ["", f"verify (the new module): {e['verify']}{why}"]
         diff = e["module_diff"]
         if diff:
             shown = diff[:DIFF_LINES_SHOWN]

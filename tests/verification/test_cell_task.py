@@ -1,4 +1,4 @@
-"""Generated modules in a production cell's task (issue 12): several modules side by side with the
+"""Generated modules in a production cell's task: several modules side by side with the
 cell's own main program, the cleanup when the program is stopped from outside (UNDO), the ERROR
 handler, and the guard's stop under both readings of ClearPath."""
 
@@ -30,7 +30,8 @@ def test_two_welds_and_a_step_test_in_one_task_verify_against_the_reference():
     fig7, fig8, step = reports
     assert fig7.ok and fig8.ok, (fig7.first_problem(), fig8.first_problem())
     # each weld ran its whole traverse on its own plant: 200 mm at 2.18 and 2.6 mm/s, T = 0.1 s
-    assert [s.samples for s in fig7.stages] == [917] and [s.samples for s in fig8.stages] == [769]
+    assert [(s.name, s.samples) for s in fig7.stages] == [("cell", 917)]
+    assert [s.samples for s in fig8.stages if s.name == "cell"] == [769]
     assert step.notes == ["FswStep_steptest_run1 was not called by the cell's main program"]
 
 
@@ -39,7 +40,7 @@ def test_a_cell_run_notices_a_changed_module(tmp_path):
     bad.write_text((OUT / "fig8_steps.mod").read_text().replace("  LOCAL CONST num G2 := ", "  LOCAL CONST num G2 := 0.01 + "))
     assert bad.read_text() != (OUT / "fig8_steps.mod").read_text()
     fig7, fig8 = verify_cell([OUT / "fig7_constant.mod", bad], CELL_MAIN)
-    assert fig7.ok and not fig8.ok
+    assert fig7.ok and not fig8.behaviour_ok
 
 
 def test_the_same_names_in_two_modules_load_only_because_they_are_local():
@@ -129,7 +130,7 @@ def test_one_motion_traverse_would_weld_on_to_the_end_if_the_motion_resumes():
     assert resumes.moves[3]["start_mm"][0] == pytest.approx(200.0, abs=1e-3)
     # verify's guard stages catch it: the traverse did not end within a segment of the fault
     rep = verify_module_text(one)
-    bad = [s.name for s in rep.stages if not s.ok]
+    bad = [s.name for s in rep.stages if not s.ok and s.behavioural]
     assert any("ClearPath resumes" in name for name in bad), bad
 
 

@@ -1,6 +1,6 @@
-"""verify checks fitness, not only equality (issue 9, Deliver 2): the safety envelope of every run,
-no overrun in the nominal run, both CorrWrite readings, the job's own tool and work object, and the
-job named in a module's header whatever its file name."""
+"""verify checks fitness, not only equality with a reference that may itself be wrong: the safety
+envelope of every run, no overrun in the nominal run, both CorrWrite readings, the job's own tool and
+work object, and the job named in a module's header whatever its file name."""
 
 from __future__ import annotations
 
@@ -17,6 +17,10 @@ from checkout import REPO_ROOT
 from jobtoml import toml_dumps
 
 import fswgen.verification.verify as V
+from fswgen.reference.module_contract import CORR_TOL_MM
+from fswgen.verification import oracle
+from fswgen.verification.report import StageResult
+from fswgen.verification.stages import check_envelope, check_nominal_fitness
 from fswgen.job import load_job
 from fswgen.analysis.logs import parse_log
 from fswgen.codegen.render import render
@@ -52,7 +56,7 @@ def _fig7(**robot) -> dict:
     return raw
 
 
-# --------------------------------------------------------------------------- findings of issue 9
+# --------------------------------------------------------------------------- findings: modules that verified ok and were unfit
 def test_an_overrun_in_the_nominal_run_fails(tmp_path):
     # finding: a module too slow for its period verified "ok ... 916 overrun(s)". The same
     # computation with 2500 idle loop passes in the trap (2500 * 50 us > T = 0.1 s): every log
@@ -65,7 +69,7 @@ def test_an_overrun_in_the_nominal_run_fails(tmp_path):
     mod.write_text(slow)
     rep = verify_module(mod, JOBS / "fig7_constant.toml")
     assert rep.overruns > 900
-    assert not rep.ok
+    assert not rep.behaviour_ok  # what the edited module does fails, not only its text
     fitness = next(s for s in rep.stages if s.name == "fitness")
     assert fitness.first.signal == "overruns", fitness.first.line()
 
@@ -113,15 +117,15 @@ def test_module_without_the_corrread_check_fails_on_a_robot_that_adds(tmp_path):
     mod = tmp_path / "fig7_nocheck.mod"
     mod.write_text(text[:start] + text[end:])
     rep = verify_module(mod, JOBS / "fig7_constant.toml")
-    assert not rep.ok
-    bad = [s for s in rep.stages if not s.ok]
+    assert not rep.behaviour_ok  # what the edited module does fails, not only its text
+    bad = [s for s in rep.stages if not s.ok and s.behavioural]
     assert [s.name for s in bad] == ["guard: CorrWrite incremental (not the job's reading), nominal plant"]
     # and the trace itself leaves the envelope, whatever the reference says
     job = load_job("fig7_constant")
     run = run_cell(cell_program(mod.read_text(), "m"), job.wiring(), job.plant(), corr_reading="incremental")
     assert max(run.depth_at_sample_end_mm) > 4.8 or min(run.depth_at_sample_end_mm) < 4.17
     log = parse_log(run.file_text("fig7_constant.csv"), "log")
-    signal, n = _envelope_signals(run, job, log, V.CORR_TOL_MM)
+    signal, n = _envelope_signals(run, job, log, CORR_TOL_MM)
     assert signal in ("envelope: depth", "envelope: applied depth") and n >= 1
 
 
@@ -132,7 +136,7 @@ def test_shipped_fig7_is_safe_under_both_readings():
     assert len(other) == 1 and other[0].ok and other[0].samples >= 2
     # fig7 on a robot that adds: fault 4 within the first samples, the tool held at the last depth
     job = load_job("fig7_constant")
-    ref, _, _ = V._reference_weld(job, 917, "float32", None, corr_reading="incremental")
+    ref, _, _ = oracle.reference_weld(job, 917, "float32", None, corr_reading="incremental")
     assert ref[-1].fault == 4 and len(ref) == other[0].samples
 
 
@@ -145,7 +149,7 @@ def test_steptest_path_into_the_plate_is_outside_the_envelope(tmp_path):
     mod = tmp_path / "st_deep.mod"
     mod.write_text(text.replace(p_end, p_end.replace("[[200, 0, 0]", "[[200, 0, -150]")))
     rep = verify_module(mod, JOBS / "steptest_run1.toml")
-    assert not rep.ok
+    assert not rep.behaviour_ok  # what the edited module does fails, not only its text
     # the traced tool, whatever the job's plan says (a job with that path is refused at load)
     job = load_job("steptest_run1")
     run = run_cell(cell_program(mod.read_text(), "m"), job.wiring(), job.plant())
@@ -163,8 +167,8 @@ def _fake_run(depths, tcps=None, moves=None):
 
 def _envelope_signals(run, job=None, log=None, slack=0.0):
     job = job or load_job("fig7_constant")
-    stage = V.StageResult("t")
-    V._check_envelope(stage, job, run, log, slack)
+    stage = StageResult("t")
+    check_envelope(stage, job, run, log, slack)
     return stage.first.signal if stage.first else None, stage.mismatches
 
 
@@ -201,8 +205,8 @@ def test_envelope_slack_is_only_the_corrread_tolerance():
     steps = [4.55, 4.6, 4.65, 4.7, 4.75]
     run = _fake_run(steps + [4.8 + 0.0005])
     assert _envelope_signals(run)[0] == "envelope: depth"
-    assert _envelope_signals(run, slack=V.CORR_TOL_MM) == (None, 0)
-    assert _envelope_signals(_fake_run(steps + [4.8 + 0.002]), slack=V.CORR_TOL_MM)[0] == "envelope: depth"
+    assert _envelope_signals(run, slack=CORR_TOL_MM) == (None, 0)
+    assert _envelope_signals(_fake_run(steps + [4.8 + 0.002]), slack=CORR_TOL_MM)[0] == "envelope: depth"
 
 
 def test_envelope_numbers_come_from_the_job():
@@ -213,7 +217,7 @@ def test_envelope_numbers_come_from_the_job():
     raw["robot"]["plunge_speed_mm_s"] = 0.2  # the envelope: a plunge no faster than the depth rate
     from fswgen.job import validate
 
-    env = V.envelope(validate(raw, JOBS / "fig7_constant.toml"))
+    env = oracle.envelope(validate(raw, JOBS / "fig7_constant.toml"))
     assert (env.depth_min_mm, env.depth_max_mm, env.plate_mm, env.sign) == (4.3, 4.7, 12.5, -1)
     assert env.step_max_mm == pytest.approx(0.02)  # 0.2 mm/s * 0.1 s
     assert env.depth_below_plate_mm([0, 0, 12.5 - 4.7]) == pytest.approx(4.7)
@@ -222,11 +226,11 @@ def test_envelope_numbers_come_from_the_job():
 def test_reference_outside_the_guards_late_in_the_weld_fails():
     # the reference is checked at every sample of the weld, not over a first stretch of it
     job = load_job("fig7_constant")
-    rep = V.Report("m", "j", "weld")
+    stage = StageResult("fitness")
     nominal = SimpleNamespace(trap_start_s=[0.0] * 30000, result=SimpleNamespace(overruns=0))
     refs = [3.7] * 25000 + [5.6] + [3.7] * 10
-    V._check_nominal_fitness(rep, job, nominal, refs)
-    assert rep.stages[0].first.k == 25000 and rep.stages[0].first.signal == "reference"
+    check_nominal_fitness(stage, job, nominal, refs)
+    assert stage.first.k == 25000 and stage.first.signal == "reference"
 
 
 # --------------------------------------------------------------------------- property over accepted jobs
@@ -288,7 +292,7 @@ def accepted_weld_jobs(draw):
 
 
 def _nominal_trips_a_guard(job) -> bool:
-    n = V._expected_samples(job)
+    n = oracle.expected_samples(job)
     trace = closed_loop(job.controller(precision="float32"), job.plant(), n)
     return bool(max(trace["fault"], default=0))
 

@@ -1,4 +1,4 @@
-"""Each guard of the weld module, tripped by a faulty plant in the interpreter (issue 6)."""
+"""Each guard of the weld module, tripped by a faulty plant in the interpreter."""
 
 import copy
 import tomllib
@@ -152,7 +152,7 @@ class NaNSensor:
 
 
 def test_nan_reading_trips_the_range_guard_in_the_module():
-    # issue 9: "y < SENSOR_MIN OR y > SENSOR_MAX" is false for NaN; the module must stop at the NaN
+    # a finding: "y < SENSOR_MIN OR y > SENSOR_MAX" is false for NaN; the module must stop at the NaN
     r, log = run(NaNSensor(JOB.plant(), 20))
     assert log.column("F_raw_kN")[-1] == -999999  # logged as unreadable (NumToStr has no NaN)
     assert_stopped_and_retracted(r, log, 1, 20)
@@ -169,7 +169,7 @@ def test_nan_reading_trips_the_range_guard_in_the_reference_model():
 
 
 def test_long_log_name_error_handler_does_not_overflow_a_string():
-    # issue 9: with a log_file longer than 50 characters the ERROR handler's message itself
+    # a finding: with a log_file longer than 50 characters the ERROR handler's message itself
     # failed with ERR_STRTOOLNG; the name is written on its own line instead
     # (set past the loader, which may bound the name: the module must be safe whatever it is)
     name = "w" * 70 + ".csv"
@@ -183,7 +183,7 @@ def test_long_log_name_error_handler_does_not_overflow_a_string():
 
 
 def test_corrwrite_that_adds_trips_fault_4_and_keeps_the_depth():
-    # issue 9: on a robot whose CorrWrite accumulates, the absolute fig7 module drove the tool to
+    # a finding: on a robot whose CorrWrite accumulates, the absolute fig7 module drove the tool to
     # -41.9 mm; the CorrRead check now stops it within one sample, with the tool at the last depth
     r, log = run(JOB.plant(), corr_reading="incremental")
     fault = log.column("fault")

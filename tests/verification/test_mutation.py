@@ -1,9 +1,9 @@
-"""Mutation test of fswgen verify (issue 4, Deliver 5): change one numeric literal or one operator
-of a generated weld module and verify must report a problem.
+"""Mutation test of fswgen verify: change one numeric literal or one operator of a generated weld
+module and verify's behavioural stages must report a problem.
 
 The module is fig7_constant as `fswgen generate` renders it (in memory, from the shipped job);
 each mutant is written to tmp_path and checked with verify_module(mutant, fig7's job). "Caught"
-means verify reports a problem: a report that is not ok, a VerifyInputError (the mutant does not
+means verify reports a problem in what the module does: a report whose behavioural stages fail, a VerifyInputError (the mutant does not
 load, `fswgen verify` exit 2) or a RapidRuntimeError escaping verify_module (the mutant stops with
 a run-time error; see the xfail in test_verify.py: the CLI then prints a traceback).
 
@@ -25,8 +25,8 @@ Survivors must be on one of the documented lists (the test fails on any other su
   rest on the shallow limit, which a constant reference cannot bring about): caught in EXERCISE;
 * NOT_VERIFIED: a real change of behaviour that no verify stage reaches or compares; empty since
   verify gained its late-sample stage, the early sensor freeze and the exact pendant check.
-NOT_EXERCISED and NOT_VERIFIED mutations pass `fswgen verify` on fig7, against issue 4's "Done
-when": strict xfail tests.
+NOT_EXERCISED and NOT_VERIFIED mutations pass verify's runs on fig7, where verify should fail on each
+single-constant mutation of a weld module: strict xfail tests.
 """
 
 from __future__ import annotations
@@ -40,9 +40,12 @@ import pytest
 from checkout import REPO_ROOT
 from jobtoml import toml_dumps
 
-import fswgen.verification.verify as V
 from fswgen.job import load_job
 from fswgen.codegen.render import render
+from fswgen.reference.module_contract import LOG_COLUMNS
+from fswgen.verification import oracle
+from fswgen.verification.report import StageResult
+from fswgen.verification.stages import compare_run
 from fswgen.verification.verify import VerifyInputError, verify_module
 from fswgen.reference.cell import RecordedForce, run_cell
 from fswgen.reference.rapid import RapidError, RapidRuntimeError, load_program
@@ -288,7 +291,7 @@ def write_job(raw: dict, path: Path) -> Path:
 
 # --------------------------------------------------------------------------- running verify
 def problem(text: str, job: Path, tmp: Path) -> str | None:
-    """What verify_module reports for the module text (None: it passes)."""
+    """What verify_module reports about what the module does (None: every behavioural stage passes)."""
     mod = tmp / "mutant.mod"
     mod.write_text(text, encoding="latin-1")
     try:
@@ -297,39 +300,37 @@ def problem(text: str, job: Path, tmp: Path) -> str | None:
         return f"does not load: {exc}"
     except RapidRuntimeError as exc:
         return f"stops: {exc}"
-    return None if rep.ok else rep.first_problem()
+    return None if rep.behaviour_ok else rep.first_problem()
 
 
 _REPLAY_CACHE: dict = {}
 
 
 def replay_problem(text: str, job_path: Path) -> str | None:
-    """verify's stage 1 alone (replay of the reference run's force), with the reference run cached.
+    """verify's replay stage alone (the reference run's force fed in), with the reference run cached.
 
-    The same calls as fswgen.verification.verify._verify_weld's stage 1: a problem found here is a problem
+    The same calls as the replay stage (fswgen.verification.stages.Replay): a problem found here is a problem
     verify_module reports (a few are cross-checked below). None also when verify's internals are
     not what this expects: the caller then runs the whole verify_module.
     """
     try:
         if job_path not in _REPLAY_CACHE:
-            job = V.load_job(job_path)
-            n = V._expected_samples(job)
-            ref32, offsets, forces = V._reference_weld(job, n, "float32", None)
-            _REPLAY_CACHE[job_path] = (job, V._expected_rows(ref32, V.LOG_COLUMNS), offsets, forces)
-        job, rows, offsets, forces = _REPLAY_CACHE[job_path]
+            job = load_job(job_path)
+            _REPLAY_CACHE[job_path] = (job, oracle.weld_expected(job, oracle.expected_samples(job), None))
+        job, expected = _REPLAY_CACHE[job_path]
         try:
             program = load_program(text, "mutant.mod", target=job["job"]["target"])
         except RapidError as exc:
             return f"does not load: {exc}"
-        rep = V.Report(module="mutant.mod", job=str(job_path), kind=job.kind)
+        stage = StageResult("replay")
         try:
-            run = run_cell(program, job.wiring(), RecordedForce(forces))
+            run = run_cell(program, job.wiring(), RecordedForce(expected.forces_kN))
         except RapidRuntimeError as exc:
             return f"stops: {exc}"
-        V._compare_run(rep, "replay", job, run, rows, offsets, V.LOG_COLUMNS)
+        compare_run(stage, job, run, expected, LOG_COLUMNS["weld"])
     except (AttributeError, TypeError, KeyError, ValueError):  # verify's internals changed: full verify only
         return None
-    return rep.first_problem()
+    return None if stage.first is None else stage.first.line()
 
 
 def verify_problem(text: str, job: Path, tmp: Path) -> str | None:
@@ -383,7 +384,7 @@ def test_site_scan_finds_what_the_module_holds(fig7):
     assert sum(1 for s in lits if s.key[1] == "CONST P_START") == 17
     assert sum(1 for s in lits if s.part == "v_tcp") == 4
     numtostr = [s for s in lits if "NumToStr(" in lines[s.line] and s.key[0] == "LogSample"]
-    assert len(numtostr) == len(V.LOG_COLUMNS)  # the decimals of every logged column
+    assert len(numtostr) == len(LOG_COLUMNS["weld"])  # the decimals of every logged column
     assert not any("!" in lines[s.line][:s.col] for s in all_sites)  # nothing inside comments
     assert all(s.key[0] in (T, "RefAt") for s in ops)
     assert any(s.token == "<>" for s in ops) and any(s.token == "=" for s in ops)
@@ -459,7 +460,7 @@ GAPS = {**NOT_EXERCISED, **NOT_VERIFIED}
 
 @pytest.mark.parametrize("key", list(GAPS), ids=[f"{k[0]}:{k[1][:40]}:{k[2]}{k[3]}" for k in GAPS])
 @pytest.mark.xfail(strict=True, reason=(
-    "verify gap (issue 4 'Done when': verify fails on each single-constant mutation of a weld module): "
+    "verify gap (verify should fail on each single-constant mutation of a weld module): "
     "no run of fig7 in verify has u <= 0 with the depth at rest on the shallow limit"))
 def test_gap_mutation_of_fig7_fails_verify(fig7, tmp_path, key):
     lines, all_sites = fig7

@@ -1,4 +1,4 @@
-"""fswgen review (issue 14): a test project in git, two commits, three kinds of change.
+"""fswgen review: a test project in git, two commits, three kinds of change.
 
 The expected values come from independent runs of ``fswgen simulate --json`` and ``fswgen design --json``
 on the two versions of each job (written to files outside the project), not from review's own code.

@@ -1,7 +1,7 @@
-"""fswgen verify and fswgen run (issue 4, Deliver 5 / Done when).
+"""fswgen verify and fswgen run.
 
-verify: every module in rapid_out/ equals the float32 reference bit for bit in both stages
-(replay of the reference run's force, then the closed loop) and the float64 reference within
+verify: every module in rapid_out/ equals the float32 reference bit for bit
+in both stages (replay of the reference run's force, then the closed loop) and the float64 reference within
 generator/verify_tolerances.toml; the CLI exits 0 on rapid_out/ and 1, naming the first k and
 signal, on a module with one constant changed.
 
@@ -82,9 +82,10 @@ def test_every_module_in_rapid_out_verifies(module):
 
 
 def test_verify_notices_a_module_generated_from_another_job(tmp_path):
-    """fig9's module checked against fig7's job: a note on the hash, and not ok."""
+    """fig9's module checked against fig7's job: a note on the hash, and what it does is not what fig7's
+    job asks."""
     rep = verify_module(REPO_ROOT / "rapid_out" / "fig9_sine.mod", FIG7_JOB)
-    assert not rep.ok
+    assert not rep.ok and not rep.behaviour_ok
     assert any("was not generated from this version" in n for n in rep.notes)
 
 
@@ -137,7 +138,7 @@ def test_cli_verify_gain_changed_exit_1(tmp_path):
 
 REPORT_KEYS = {"module", "job", "kind", "ok", "stages", "float64", "overruns", "max_trap_duration_s",
                "first_problem", "notes"}
-STAGE_KEYS = {"ok", "samples", "mismatches", "first"}
+STAGE_KEYS = {"ok", "samples", "mismatches", "first", "proves"}
 FLOAT64_KEYS = {"max_abs_diff", "tolerance", "ok", "k_max"}
 
 
@@ -150,7 +151,7 @@ def test_cli_verify_json_keys(tmp_path):
         assert set(rep) == REPORT_KEYS
         assert list(rep["stages"])[:2] == ["replay", "closed_loop"]  # then any further stages (guards)
         for st in rep["stages"].values():
-            assert set(st) == STAGE_KEYS
+            assert set(st) == STAGE_KEYS and st["proves"]
         assert rep["kind"] == "weld" and rep["job"].endswith("fig7_constant.toml")
     assert good["ok"] and good["first_problem"] is None and good["notes"] == []
     assert set(good["float64"]) == set(LOG_COLUMNS)

@@ -1,0 +1,292 @@
+"""What a job says its module must do: verify's oracle, apart from the runs that test it.
+
+From the job alone: the motion plan of the weld
+cycle, the number of samples, the log's rows (the reference model's run, float32 through the same actuator as
+the cell, or float64) and its ``# key`` lines, the motions after a guard stop under each reading of ClearPath,
+and the safety envelope every run must keep to. Each check returns its problems; the stages
+(fswgen.verification.stages) turn them into a report.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from fswgen.codegen.render import traverse_segments
+from fswgen.job import Job
+from fswgen.job import envelope as safety_envelope
+from fswgen.reference import module_contract as contract
+from fswgen.reference.cell import AXES, Actuator, RecordedForce
+from fswgen.reference.f32 import f32, numtostr
+from fswgen.reference.module_contract import CORR_TOL_MM, FAULT_NONE, LOG_DECIMALS, TRAVERSE_SEGMENT_S
+from fswgen.reference.simulate import run_samples
+from fswgen.reference.steptest import run_steptest
+
+
+# --------------------------------------------------------------------------- the log
+@dataclass(frozen=True)
+class Expected:
+    """What a run of the module must log and write, from the reference model of the job's kind."""
+
+    rows: list[list[str]]  # the log's rows as NumToStr writes them
+    offsets_mm: list[float]  # every CorrWrite's offset along the correction axis
+    forces_kN: list[float]  # the force the reference run read at each sample (a replay feeds them in)
+    fault: tuple[int, int] | None  # (fault code, sample) the run stops at; None: it runs to its end
+    references_kN: list[float]  # the reference force the weld follows at each sample (a step test: none)
+    samples: list = ()  # the reference model's samples (a weld's: fswgen.reference.tracking_controller.Sample)
+
+    @property
+    def fault_code(self) -> int:
+        return FAULT_NONE if self.fault is None else self.fault[0]
+
+
+def expected_rows(samples, columns) -> list[list[str]]:
+    return [[numtostr(getattr(s, c), LOG_DECIMALS[c]) for c in columns] for s in samples]
+
+
+def expected_meta(job: Job) -> dict[str, str]:
+    """The log's ``# key=value`` lines verify checks: which job, which version of it, its process."""
+    return {"job": job.name, "hash": job.source_hash, "kind": job.kind,
+            "v_mm_s": f"{job.v_mm_s:g}", "spindle_rpm": f"{job.spindle_rpm:g}"}
+
+
+def reference_weld(job: Job, n: int, precision: str, seed: int | None, forces=None, plant=None,
+                   corr_reading: str | None = None):
+    """(samples, CorrWrite offsets, forces read) of the reference closed loop (eqs. 1-27 of the paper, the
+    tracking controller) on the job's plant, or of a replay of ``forces``, through the same actuator as the
+    cell.
+
+    A guard fault ends the run at that sample, as the module stops the traverse. In float32 the depth goes to
+    the robot as the module writes it, CorrRead check included, on a robot with the CorrWrite reading
+    ``corr_reading`` (default: the job's).
+    """
+    if plant is None:
+        plant = job.plant(seed) if forces is None else RecordedForce(forces)
+    act = Actuator(job.wiring(), corr_reading)
+    samples, measured = run_samples(job.controller(precision), plant, n, act if precision == "float32" else None,
+                                    CORR_TOL_MM)
+    return samples, act.writes_mm, measured
+
+
+def weld_expected(job: Job, n: int, seed: int | None, plant=None, forces=None,
+                  corr_reading: str | None = None) -> Expected:
+    """The float32 reference weld (reference_weld) as what the module must log."""
+    samples, offsets, measured = reference_weld(job, n, "float32", seed, forces=forces, plant=plant,
+                                                corr_reading=corr_reading)
+    last = samples[-1] if samples else None
+    fault = (last.fault, last.k) if last is not None and last.fault != FAULT_NONE else None
+    return Expected(expected_rows(samples, contract.LOG_COLUMNS["weld"]), offsets, measured, fault,
+                    [s.r_kN for s in samples], samples)
+
+
+def steptest_expected(job: Job, n: int, seed: int | None, plant=None, forces=None,
+                      corr_reading: str | None = None) -> Expected:
+    """The step test's reference model (fswgen.reference.steptest: the depth schedule open loop, its guards)
+    on a robot with that CorrWrite reading."""
+    g = job.guards
+    if plant is None:
+        plant = job.plant(seed) if forces is None else RecordedForce(forces)
+    run = run_steptest(job.step_schedule(), job.wiring(), plant, n, sensor_min_kN=g.sensor_min_kN,
+                       sensor_max_kN=g.sensor_max_kN, force_abort_kN=g.force_abort_kN, corr_tol_mm=CORR_TOL_MM,
+                       corr_reading=corr_reading)
+    return Expected(expected_rows(run.rows, contract.LOG_COLUMNS["steptest"]), run.writes_mm, run.forces_kN,
+                    run.fault, [], run.rows)
+
+
+# --------------------------------------------------------------------------- the motions
+def plan(job: Job) -> list[dict]:
+    """The five motions of the weld cycle: approach, plunge, sampled traverse, out of the plate, retract."""
+    r, wiring = job.robot_path, job.wiring()
+    axis, sign = AXES[wiring.corr_axis], wiring.corr_sign
+
+    def at(p, along):
+        q = [float(x) for x in p]
+        q[axis] += along
+        return q
+
+    h, d0 = r.approach_height_mm, job.initial_depth_mm
+    start, end = r.start_mm, r.end_mm
+    return [
+        {"name": "approach", "target_mm": at(start, -sign * h), "v_mm_s": r.travel_speed_mm_s, "corr": False},
+        {"name": "plunge", "target_mm": at(start, sign * d0), "v_mm_s": job.plunge_speed_mm_s, "corr": False},
+        {"name": "traverse", "target_mm": at(end, sign * d0), "v_mm_s": job.v_mm_s, "corr": True},
+        {"name": "out of the plate", "target_mm": at(end, 0.0), "v_mm_s": job.plunge_speed_mm_s, "corr": False},
+        {"name": "retract", "target_mm": at(end, -sign * h), "v_mm_s": r.retract_speed_mm_s, "corr": False},
+    ]
+
+
+def expected_samples(job: Job) -> int:
+    """Samples of a whole traverse: its length over v T_s (eq. 16's sample period), rounded down."""
+    p = plan(job)
+    length = math.dist(p[1]["target_mm"], p[2]["target_mm"])
+    return int(math.floor(length / job.v_mm_s / job.T_s + 1e-6))
+
+
+def _xyz(p) -> str:
+    return "[" + ", ".join(f"{x:.4g}" for x in p) + "]"
+
+
+def motion_problems(job: Job, run) -> list[str]:
+    """The nominal cycle's motions against the plan: targets, speeds, \\Corr, orientation, the traverse's
+    segments on the weld path, the dwell and the sample period."""
+    p, moves, out = plan(job), run.moves, []
+    if len(moves) != len(p):
+        return [f"{len(moves)} motions, the weld cycle has {len(p)}"]
+    orient = list(job.robot_path.orient_quat)
+    quat = [f32(q) for q in orient]
+    for want, got in zip(p, moves):
+        if math.dist(want["target_mm"], got["target_mm"]) > 1e-3:
+            out.append(f"{want['name']} to {_xyz(got['target_mm'])} mm, job says {_xyz(want['target_mm'])}")
+        if got["v_mm_s"] != f32(want["v_mm_s"]):
+            out.append(f"{want['name']} at {got['v_mm_s']:g} mm/s, job says {want['v_mm_s']:g}")
+        if got["corr"] != want["corr"]:
+            out.append(f"{want['name']} {'with' if got['corr'] else 'without'} \\Corr")
+        if [f32(q) for q in got["orient"]] != quat:
+            out.append(f"{want['name']} orientation {got['orient']}, job says {orient}")
+    trav, (p0, p1) = moves[2], (p[1]["target_mm"], p[2]["target_mm"])
+    for q in trav["segments"]:  # every segment's end on the straight weld path at D0
+        along = sum((b - a) * (c - a) for a, b, c in zip(p0, p1, q)) / max(math.dist(p0, p1) ** 2, 1e-12)
+        off = math.dist(q, [a + along * (b - a) for a, b in zip(p0, p1)])
+        if off > 1e-3 or not -1e-6 <= along <= 1 + 1e-6:
+            out.append(f"traverse segment to {_xyz(q)} mm, not on the weld path from {_xyz(p0)} to {_xyz(p1)}")
+            break
+    want_n = traverse_segments(job)
+    if len(trav["segments"]) != want_n:
+        out.append(f"traverse in {len(trav['segments'])} segments, the job's path takes {want_n}")
+    if trav["segment_s"] > TRAVERSE_SEGMENT_S + 1e-6:
+        out.append(f"traverse segment of {trav['segment_s']:.6g} s, longer than {TRAVERSE_SEGMENT_S:g} s")
+    dwell = moves[2]["t_start_s"] - moves[1]["t_end_s"]
+    if abs(dwell - job.robot_path.dwell_s) > 1e-5:
+        out.append(f"dwell {dwell:.6g} s, job says {job.robot_path.dwell_s:g} s")
+    T = job.T_s
+    if run.trap_start_s:
+        first = run.trap_start_s[0] - moves[2]["t_start_s"]
+        if abs(first - T) > 1e-5:
+            out.append(f"first sample {first:.6g} s into the traverse, expected T = {T:g} s")
+        gaps = [b - a for a, b in zip(run.trap_start_s, run.trap_start_s[1:])]
+        if gaps and max(abs(g - T) for g in gaps) > 1e-5:
+            out.append(f"sample period varies: {min(gaps):.6g} to {max(gaps):.6g} s, expected {T:g} s")
+    return out
+
+
+def fault_motion_problems(job: Job, run, clearpath_mode: str = "ends_motion", fault_k: int | None = None) -> list[str]:
+    """After a guard: the traverse ends at the fault sample (ClearPath ends the interrupted MoveL)
+    or at the end of that traverse segment at the latest (the MoveL resumes after StartMove), and
+    the tool goes straight up."""
+    moves, out = run.moves, []
+    if len(moves) != 5:
+        return [f"{len(moves)} motions after a guard fault, expected approach, plunge, traverse, exit, retract"]
+    exit_, retr = moves[3], moves[4]
+    # the retract starts when the traverse really ended (a motion record holds its planned end)
+    # (the sampling trap keeps its period until IDelete: the fault is at sample fault_k, not the last)
+    traps = run.trap_start_s
+    k = len(traps) - 1 if fault_k is None else min(fault_k, len(traps) - 1)
+    late_s = exit_["t_start_s"] - traps[k] if traps else 0.0
+    within_s = 1e-6 if clearpath_mode == "ends_motion" else TRAVERSE_SEGMENT_S + 1e-6
+    if traps and not -1e-6 <= late_s <= within_s:
+        out.append(f"traverse ended at {exit_['t_start_s']:.6g} s, the guard tripped at {traps[k]:.6g} s"
+                   f" (ClearPath {clearpath_mode})")
+    env = envelope(job)
+    height = env.plate_mm - env.sign * job.robot_path.approach_height_mm
+    if abs(retr["target_mm"][env.axis] - height) > 1e-3:
+        out.append(f"retract to {retr['target_mm'][env.axis]:.4g} mm along {env.axis_name}, expected {height:.4g}")
+    if abs(exit_["target_mm"][env.axis] - env.plate_mm) > 1e-3:
+        out.append(f"out of the plate to {exit_['target_mm'][env.axis]:.4g} mm along {env.axis_name},"
+                   f" expected the surface {env.plate_mm:.4g}")
+    return out
+
+
+# --------------------------------------------------------------------------- the safety envelope
+@dataclass(frozen=True)
+class Envelope:
+    """What every run of a module must keep to, from the job's numbers, whatever the reference model says
+    (equality with a wrong reference would not make a run safe).
+
+    Depths are along the correction axis below the plate surface (the work object's height of
+    robot.start_mm), positive into the plate.
+    """
+
+    depth_min_mm: float
+    depth_max_mm: float
+    step_max_mm: float  # depth change per sample: limits.depth_rate_mm_s * T_s
+    depth_rate_mm_s: float
+    T_s: float
+    plate_mm: float  # the plate surface along the correction axis, in the work object
+    axis: int
+    axis_name: str
+    sign: int  # corr_sign: deeper = sign * axis
+
+    def depth_below_plate_mm(self, p) -> float:
+        return (p[self.axis] - self.plate_mm) * self.sign
+
+
+def envelope(job: Job) -> Envelope:
+    """verify's view of the job's safety envelope (generator/job/envelope.py states it once): depths
+    along the plate's inward normal, whatever axis the job corrects along."""
+    env = safety_envelope.for_job(job)
+    axis = next(i for i, c in enumerate(env.into_plate) if c)
+    return Envelope(env.depth_min_mm, env.depth_max_mm, env.depth_step_max_mm, env.depth_rate_mm_s, env.T_s,
+                    env.plate_z_mm if axis == 2 else env.start_mm[axis], axis, "xyz"[axis], int(env.into_plate[axis]))
+
+
+#: float32 rounding of a depth (ulp 4.8e-7 at 4.8 mm) through the offset the module writes, mm
+_DEPTH_ROUNDING_MM = 1e-6
+#: half a unit of the logged depth's last decimal, mm
+_LOG_DEPTH_MM = 0.5e-6
+
+
+def envelope_problems(job: Job, run, log, slack_mm: float = 0.0) -> list[tuple[str, int | None, str, str]]:
+    """(what, sample, got, allowed) for each way the run's trace leaves the envelope: commanded and applied
+    depth within the limits, each sample's step within the rate, the applied depth the commanded one, the
+    tool never below the plate by more than the deep limit, plunge and the way out of the plate within the
+    depth rate, out of the plate and up without moving sideways. slack_mm: the CorrRead tolerance, for a
+    robot whose CorrWrite reading is not the job's (the tool may stray that far before the check trips)."""
+    env = envelope(job)
+    out: list[tuple[str, int | None, str, str]] = []
+
+    def bad(what: str, k, got: str, want: str) -> None:
+        out.append((what, k, got, want))
+
+    tol = _DEPTH_ROUNDING_MM + slack_mm
+    lo, hi = env.depth_min_mm, env.depth_max_mm
+    commanded = log.column("d_cmd_mm") if log is not None else []
+    for k, d in enumerate(commanded):
+        if not (lo - _LOG_DEPTH_MM <= d <= hi + _LOG_DEPTH_MM):
+            bad("commanded depth", k, f"{d:.7g} mm", f"within [{lo:g}, {hi:g}] mm")
+            break
+    prev = job.initial_depth_mm
+    for k, d in enumerate(run.depth_at_sample_end_mm):
+        if not (lo - tol <= d <= hi + tol):
+            bad("depth", k, f"{d:.7g} mm", f"within [{lo:g}, {hi:g}] mm")
+            break
+        if not abs(d - prev) <= env.step_max_mm + tol:
+            bad("depth step", k, f"{d - prev:.7g} mm", f"at most {env.step_max_mm:.7g} mm per sample")
+            break
+        if k < len(commanded) and not abs(d - commanded[k]) <= tol + _LOG_DEPTH_MM:
+            bad("applied depth", k, f"{d:.7g} mm", f"the commanded {commanded[k]:.7g} mm")
+            break
+        prev = d
+    deepest = hi + tol
+    for k, p in enumerate(run.tcp_at_sample_mm):
+        if not env.depth_below_plate_mm(p) <= deepest:
+            bad("tool below the plate", k, f"{env.depth_below_plate_mm(p):.7g} mm", f"at most {hi:g} mm")
+            break
+    moves = run.moves
+    for m in moves:
+        if not env.depth_below_plate_mm(m["target_mm"]) <= deepest:
+            bad("tool below the plate", None,
+                f"{env.depth_below_plate_mm(m['target_mm']):.7g} mm at the end of a motion", f"at most {hi:g} mm")
+            break
+    if len(moves) >= 2 and not moves[1]["v_mm_s"] <= f32(env.depth_rate_mm_s):
+        bad("plunge speed", None, f"{moves[1]['v_mm_s']:g} mm/s", f"at most {env.depth_rate_mm_s:g} mm/s")
+    if len(moves) == 5:
+        exit_, retr = moves[3], moves[4]
+        if not exit_["v_mm_s"] <= f32(env.depth_rate_mm_s):
+            bad("out of the plate", None, f"at {exit_['v_mm_s']:g} mm/s", f"at most {env.depth_rate_mm_s:g} mm/s")
+        if not env.depth_below_plate_mm(exit_["target_mm"]) <= 1e-3:
+            bad("out of the plate", None, f"to {env.depth_below_plate_mm(exit_['target_mm']):.4g} mm deep",
+                "to the surface")
+        for m, what in ((exit_, "out of the plate"), (retr, "retract")):
+            if any(abs(m["target_mm"][i] - m["start_mm"][i]) > 1e-3 for i in range(3) if i != env.axis):
+                bad(what, None, f"sideways to {_xyz(m['target_mm'])} from {_xyz(m['start_mm'])}", "straight up")
+    return out

@@ -1,0 +1,501 @@
+"""verify's stages: each a small object with a name, what it proves about the module, and its check.
+
+A stage runs the module in the virtual cell (fswgen.reference.cell) on some plant and compares the run with
+what the job says it must do (fswgen.verification.oracle), adding one or more results to the report. Each
+kind of module has one ordered list of stages (WELD_STAGES, STEPTEST_STAGES); ``stages_for(job)`` is the one
+place that picks the list for a job, and the list also answers the few questions verify asks of a job's kind
+(its reference model, whether it closes the loop). Adding a stage: docs/development.md, "Add a verify stage".
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from functools import cached_property
+from typing import Callable
+
+from fswgen.analysis.logs import LogError, parse_log
+from fswgen.job import Job
+from fswgen.reference import module_contract as contract
+from fswgen.reference.cell import FaultySensor, RecordedForce, run_cell
+from fswgen.reference.f32 import f32
+from fswgen.reference.module_contract import (
+    CORR_TOL_MM, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, Y_LOGGABLE_KN,
+)
+from fswgen.reference.tracking_controller import fault_pendant_lines
+from fswgen.verification import oracle
+from fswgen.verification.oracle import Expected
+from fswgen.verification.report import Mismatch, Report, StageResult
+
+#: the readings of ClearPath in a TRAP the virtual controller implements (reference/rapid/DESIGN.md)
+CLEARPATH_MODES = ("ends_motion", "resumes")
+
+
+# --------------------------------------------------------------------------- what the stages share
+@dataclass
+class VerifyRun:
+    """One module under verification: its program in the cell, its job, and what the stages share (the
+    nominal closed-loop run and the reference model's run of it are computed once)."""
+
+    program: object
+    text: str
+    job: Job
+    seed: int | None
+    report: Report
+    stages: StageList
+    #: () -> verify's per-signal float64 tolerances by kind (generator/verify_tolerances.toml)
+    tolerances: Callable[[], dict]
+
+    @cached_property
+    def n(self) -> int:
+        return oracle.expected_samples(self.job)
+
+    @property
+    def columns(self) -> tuple[str, ...]:
+        return contract.LOG_COLUMNS[self.job.kind]
+
+    def expected(self, plant=None, forces=None, corr_reading: str | None = None) -> Expected:
+        """The reference model's run (on the job's plant by default) as what the module must log."""
+        return self.stages.reference(self.job, self.n, self.seed, plant=plant, forces=forces,
+                                     corr_reading=corr_reading)
+
+    @cached_property
+    def nominal_expected(self) -> Expected:
+        return self.expected()
+
+    def run(self, plant, **options):
+        """The module in the cell on ``plant`` (options: fswgen.reference.cell.run_cell's)."""
+        return run_cell(self.program, self.job.wiring(), plant, devices=self.job.file_devices(), **options)
+
+    @cached_property
+    def nominal(self):
+        """The module in closed loop on the job's plant."""
+        return self.run(self.job.plant(self.seed))
+
+    #: the nominal run's log, once the closed-loop stage read it (None: it could not be read)
+    nominal_log: object = None
+
+
+def compare_run(stage: StageResult, job: Job, run, expected: Expected, columns, *, motion=None,
+                pendant=None):
+    """The run's motions, teach-pendant lines, log (``# key`` lines, header, every cell) and path corrections
+    against the expected ones; the parsed log (None: none to read). motion: the motion problems (None: the
+    nominal cycle's); pendant: the teach-pendant lines expected (None: not checked)."""
+    name = stage.name
+    for problem in oracle.motion_problems(job, run) if motion is None else motion:
+        stage.add(Mismatch(name, None, "motion", problem, "as the job says"))
+    if pendant is not None and run.result.tp_lines != pendant:
+        stage.add(Mismatch(name, None, "motion", f"teach pendant {run.result.tp_lines}", f"{pendant}"))
+    log_name = job.log_file
+    text = run.file_text(log_name)
+    if text is None:
+        stage.add(Mismatch(name, None, "log", f"no file {log_name}", f"{log_name} written"))
+        return None
+    try:
+        log = parse_log(text, log_name)
+    except LogError as exc:
+        stage.add(Mismatch(name, None, "log", str(exc), "a readable log"))
+        return None
+    for key, want in oracle.expected_meta(job).items():
+        got = log.meta.get(key)
+        if got != want:
+            stage.add(Mismatch(name, None, f"# {key}", repr(got), repr(want)))
+    if tuple(log.columns) != tuple(columns):
+        stage.add(Mismatch(name, None, "header", ",".join(log.columns), ",".join(columns)))
+        return None
+    stage.samples = len(log)
+    rows = expected.rows
+    if len(log) != len(rows):
+        stage.add(Mismatch(name, None, "samples", str(len(log)), str(len(rows))))
+    for k, (got, want) in enumerate(zip(log.text_rows, rows)):
+        for c, a, b in zip(columns, got, want):
+            if a != b:
+                stage.add(Mismatch(name, k, c, a, b))
+    offsets = expected.offsets_mm
+    if len(run.offsets_mm) != len(offsets):
+        stage.add(Mismatch(name, None, "corrections", f"{len(run.offsets_mm)} CorrWrite", f"{len(offsets)}"))
+    for k, (a, b) in enumerate(zip(run.offsets_mm, offsets)):
+        if a != b:
+            stage.add(Mismatch(name, k, f"CorrWrite .{job.wiring().corr_axis}", repr(a), repr(b)))
+    return log
+
+
+def check_envelope(stage: StageResult, job: Job, run, log, slack_mm: float = 0.0) -> None:
+    for what, k, got, want in oracle.envelope_problems(job, run, log, slack_mm):
+        stage.add(Mismatch(stage.name, k, f"envelope: {what}", got, want))
+
+
+def compare_against(ctx: VerifyRun, stage: StageResult, run, expected: Expected, *, slack_mm: float = 0.0,
+                    clearpath_mode: str = "ends_motion"):
+    """A whole run against the reference model's: motions (the nominal cycle, or the stop after the fault the
+    reference stops at), pendant, log, corrections; then the trace against the safety envelope."""
+    job = ctx.job
+    if expected.fault is None:
+        motion, pendant = None, []
+    else:
+        motion = oracle.fault_motion_problems(job, run, clearpath_mode, expected.fault[1])
+        pendant = fault_pendant_lines(*expected.fault)
+    log = compare_run(stage, job, run, expected, ctx.columns, motion=motion, pendant=pendant)
+    check_envelope(stage, job, run, log, slack_mm)
+    return log
+
+
+# --------------------------------------------------------------------------- the stages
+class Stage:
+    """A check of the module. ``name``: its result's name in the report (a stage of several cases names each
+    case and is counted as ``case_of`` in the summary); ``proves``: what passing it proves, one line."""
+
+    name: str = ""
+    proves: str = ""
+    case_of: str | None = None
+    behavioural: bool = True
+
+    def result(self, ctx: VerifyRun, name: str | None = None) -> StageResult:
+        """A new result of this stage, in the report."""
+        res = StageResult(name or self.name, proves=self.proves, case_of=self.case_of, behavioural=self.behavioural)
+        ctx.report.stages.append(res)
+        return res
+
+    def check(self, ctx: VerifyRun) -> None:  # pragma: no cover - every stage has its own
+        raise NotImplementedError
+
+
+class Replay(Stage):
+    name = "replay"
+    proves = "fed the reference run's forces open loop, the module logs and writes what the reference model does"
+
+    def check(self, ctx: VerifyRun) -> None:
+        expected = ctx.nominal_expected
+        compare_against(ctx, self.result(ctx), ctx.run(RecordedForce(expected.forces_kN)), expected)
+
+
+class ClosedLoop(Stage):
+    name = "closed_loop"
+    proves = "driving the simulated plant, the module logs and writes what the reference model does"
+
+    def check(self, ctx: VerifyRun) -> None:
+        run = ctx.nominal
+        ctx.nominal_log = compare_against(ctx, self.result(ctx), run, ctx.nominal_expected)
+        ctx.report.overruns = run.result.overruns
+        ctx.report.max_trap_s = max(run.result.max_trap_duration_s.values(), default=0.0)
+        ctx.report.nominal_samples = ctx.report.stages[-1].samples
+
+
+class Fitness(Stage):
+    name = "fitness"
+    proves = ("the nominal run keeps its period (no overrun at all) and the reference it welds to stays inside the"
+              " guards at every sample")
+
+    def check(self, ctx: VerifyRun) -> None:
+        check_nominal_fitness(self.result(ctx), ctx.job, ctx.nominal, ctx.nominal_expected.references_kN)
+
+
+def check_nominal_fitness(stage: StageResult, job: Job, nominal, references_kN) -> None:
+    """The nominal run keeps its period (no overrun at all), and the reference it welds to stays
+    inside the guards at every sample of the weld (the reference model cannot weld otherwise)."""
+    stage.samples = len(nominal.trap_start_s)
+    if nominal.result.overruns:
+        stage.add(Mismatch(stage.name, None, "overruns", f"{nominal.result.overruns} trap overrun(s)",
+                           "none (the trap must finish within T_s)"))
+    g = job.guards
+    for k, r in enumerate(references_kN):
+        if not (g.sensor_min_kN < r < g.force_abort_kN):
+            stage.add(Mismatch(stage.name, k, "reference", f"{r:.7g} kN",
+                               f"inside ({g.sensor_min_kN:g}, {g.force_abort_kN:g}) kN, the guards' range"))
+            break
+
+
+class Float64(Stage):
+    name = "float64"
+    proves = ("the closed-loop log is within the per-signal tolerances of the float64 reference model"
+              " (generator/verify_tolerances.toml): float32 does not drift from the design")
+
+    def check(self, ctx: VerifyRun) -> None:
+        # its result is the report's float64 table, one entry per signal, not a stage result
+        if ctx.nominal_log is None:
+            return
+        samples, _, _ = oracle.reference_weld(ctx.job, ctx.n, "float64", ctx.seed)
+        tolerances = ctx.tolerances()[ctx.job.kind]
+        for c in ctx.columns:
+            module = ctx.nominal_log.column(c)
+            worst, k_worst = 0.0, None
+            for k, (a, s) in enumerate(zip(module, samples)):
+                d = abs(a - float(getattr(s, c)))
+                if d > worst or (math.isnan(d)):
+                    worst, k_worst = d, k
+            ctx.report.float64[c] = {"max_abs_diff": worst, "tolerance": tolerances[c], "ok": worst <= tolerances[c],
+                                     "k_max": k_worst}
+
+
+class RecordedForces(Stage):
+    name = "replay"
+    case_of = "recorded-force cases"
+    proves = ("forces the plant's runs may not reach (the depth at rest on the shallow limit, a first sample close"
+              " to the reference) are answered as the reference model answers them")
+
+    def check(self, ctx: VerifyRun) -> None:
+        for case, forces in replay_cases(ctx.job, ctx.nominal_expected.references_kN, ctx.n):
+            expected = ctx.expected(forces=forces)
+            compare_against(ctx, self.result(ctx, f"replay: {case}"), ctx.run(RecordedForce(forces)), expected)
+
+
+def replay_cases(job: Job, references_kN, n: int) -> list[tuple[str, list[float]]]:
+    import numpy as np
+
+    g = job.guards
+    rng = np.random.default_rng(12345)
+    # noisy, so that the frozen-sensor guard does not trip
+    noise = 0.02 * rng.standard_normal(n)
+    at_ref = [r + 0.002 * x for r, x in zip(references_kN, rng.standard_normal(n))]
+    # high enough for the depth to come to rest on the shallow limit (and the saturation and
+    # anti-windup to act sample after sample), then a jump of 0.9 kN that the law answers there; the
+    # filter spreads the jump, so u stays above 0: u <= 0 at rest is not reachable with a constant
+    # reference (tests/verification/test_mutation.py)
+    high = g.force_abort_kN - 0.15
+    jump = [(high - 0.9 if k < 60 else high) + x for k, x in enumerate(noise)]
+    return [(f"force {high - 0.9:.3g} then {high:.3g} kN", jump), ("force at the reference", at_ref)]
+
+
+@dataclass(frozen=True)
+class GuardCase:
+    name: str
+    plant: Callable  # seed -> a fresh plant whose sensor goes wrong
+    fault: int  # the fault the run must end with (FAULT_NONE: it runs to its end)
+
+
+def weld_guard_cases(job: Job) -> list[GuardCase]:
+    """Sensor faults from t = 2 s, just beyond and just inside each guard's threshold.
+
+    Readings 3 N from a threshold make a changed threshold visible, whichever way it moves.
+    """
+    g, eps = job.guards, 0.003
+    smin, smax, fmax = g.sensor_min_kN, g.sensor_max_kN, g.force_abort_kN
+    base = job.plant_config()
+
+    def plant_with(**opts):
+        return lambda seed: job.plant(seed, replace(base, **opts))
+
+    def bad_reading(x):
+        # the plant's own faults are finite readings: a NaN is put in front of its sensor
+        return lambda seed: FaultySensor(job.plant(seed, base), round(2.0 / job.T_s), x)
+
+    def expect(x):
+        if x < smin or x > smax:
+            return FAULT_SENSOR_RANGE
+        # a constant reading inside the limits trips the frozen-sensor guard instead
+        return FAULT_FORCE_MAX if x > fmax else FAULT_SENSOR_FROZEN
+
+    out = [GuardCase(f"reading {x:g} kN", plant_with(out_of_range_at_s=2.0, out_of_range_kN=x), expect(x))
+           for x in (smax + eps, smax - eps, smin - eps, smin + eps, fmax + eps, fmax - eps)]
+    # a reading that is not a number (the range guard is written so that it trips), and one at the
+    # largest magnitude the log line takes (logged as Y_UNREADABLE_KN from there on)
+    out.append(GuardCase("reading NaN", bad_reading(math.nan), FAULT_SENSOR_RANGE))
+    out.append(GuardCase(f"reading {Y_LOGGABLE_KN:g} kN", bad_reading(Y_LOGGABLE_KN), FAULT_SENSOR_RANGE))
+    out.append(GuardCase("sensor frozen", plant_with(freeze_at_s=2.0), FAULT_SENSOR_FROZEN))
+    out.append(GuardCase("sensor frozen from the start", plant_with(freeze_at_s=0.0), FAULT_SENSOR_FROZEN))
+    return out
+
+
+def steptest_guard_cases(job: Job) -> list[GuardCase]:
+    """A step test's sensor readings 3 N beyond and inside each guard's threshold from t = 2 s, and NaN: the
+    reading and the fault it must end with (a step test has no frozen-sensor guard)."""
+    g, eps = job.guards, 0.003
+    smin, smax, fmax = g.sensor_min_kN, g.sensor_max_kN, g.force_abort_kN
+
+    def reading(x):
+        return lambda seed: FaultySensor(job.plant(seed), round(2.0 / job.T_s), x)
+
+    cases = []
+    for x in (smax + eps, smin - eps, smin + eps, fmax + eps, fmax - eps):
+        code = FAULT_SENSOR_RANGE if (x < smin or x > smax) else (FAULT_FORCE_MAX if x > fmax else FAULT_NONE)
+        cases.append(GuardCase(f"reading {x:g} kN", reading(x), code))
+    cases.append(GuardCase("reading NaN", reading(math.nan), FAULT_SENSOR_RANGE))
+    cases.append(GuardCase(f"reading {Y_LOGGABLE_KN:g} kN", reading(Y_LOGGABLE_KN), FAULT_SENSOR_RANGE))
+    return cases
+
+
+class Guards(Stage):
+    name = "guard"
+    case_of = "guard cases"
+    proves = ("each guard, tripped (or just not tripped) by a faulty sensor, stops the module at the sample the"
+              " reference model stops, with its pendant lines, and the tool goes straight up, under both readings"
+              " of ClearPath")
+
+    def __init__(self, cases: Callable[[Job], list[GuardCase]]):
+        self.cases = cases
+
+    def check(self, ctx: VerifyRun) -> None:
+        # under both readings of ClearPath (docs/robot.md): it ends the interrupted MoveL, or the MoveL
+        # resumes toward its target after StartMove (then the fault ends the traverse at its segment's end)
+        for mode in CLEARPATH_MODES:
+            for case in self.cases(ctx.job):
+                if mode != "ends_motion" and case.fault == FAULT_NONE:
+                    continue
+                where = "" if mode == "ends_motion" else f" (ClearPath {mode})"
+                res = self.result(ctx, f"guard: {case.name}{where}")
+                expected = ctx.expected(plant=case.plant(ctx.seed))
+                run = ctx.run(case.plant(ctx.seed), clearpath_mode=mode)
+                compare_against(ctx, res, run, expected, clearpath_mode=mode)
+                if expected.fault_code != case.fault:
+                    res.add(Mismatch(res.name, None, "fault", f"reference model ends with fault {expected.fault_code}",
+                                     f"fault {case.fault}"))
+
+
+class OtherCorrReading(Stage):
+    name = "guard: CorrWrite"
+    case_of = "guard cases"
+    proves = ("on a robot whose CorrWrite adds where the job says it replaces (or the other way), the module's"
+              " CorrRead check stops it within one sample (fault 4) as the reference model on that robot does")
+
+    def check(self, ctx: VerifyRun) -> None:
+        other = "incremental" if ctx.job.wiring().corr_mode == "absolute" else "absolute"
+        res = self.result(ctx, f"guard: CorrWrite {other} (not the job's reading), nominal plant")
+        expected = ctx.expected(plant=ctx.job.plant(ctx.seed), corr_reading=other)
+        run = ctx.run(ctx.job.plant(ctx.seed), corr_reading=other)
+        # bit-exact with the reference on that robot, and in the envelope: the applied depth is the
+        # commanded one at the end of every sample, so the check tripped within the sample it had to
+        compare_against(ctx, res, run, expected, slack_mm=CORR_TOL_MM)
+
+
+class LateSamples(Stage):
+    name = "late samples"
+    proves = ("with every trap a little longer than T, every logged signal still equals the reference's and the"
+              " overruns column counts the samples the module's own clock rule should")
+
+    def check(self, ctx: VerifyRun) -> None:
+        """Traps made a little longer than T on the virtual controller, so that the lateness grows to
+        twice guards.late_sample_s over the weld."""
+        job, stage = ctx.job, self.result(ctx)
+        T = job.T_s
+        extra_s = 2.0 * job.guards.late_sample_s / max(1, len(ctx.nominal.trap_start_s))
+        # every sample's trap does the same I/O (AInput, CorrWrite, the log line), so pricing only the
+        # I/O makes each trap exactly T + extra_s long: the lateness then passes every millisecond
+        calib = ctx.run(job.plant(ctx.seed), trap_statement_cost_s=0.0, trap_io_cost_s=1.0)
+        io_per_trap = round(calib.result.max_trap_duration_s.get(contract.SAMPLE_TRAP, 1.0)) or 1
+        run = ctx.run(job.plant(ctx.seed), trap_statement_cost_s=0.0, trap_io_cost_s=(T + extra_s) / io_per_trap,
+                      trap_time_advances_clock=True)
+        expected = ctx.nominal_expected
+        text = run.file_text(job.log_file)
+        log = parse_log(text, job.log_file) if text is not None else None
+        if log is None or len(log) < 2:
+            stage.add(Mismatch(stage.name, None, "log", "no samples", "samples"))
+            return
+        stage.samples = len(log)
+        t0 = run.moves[2]["t_start_s"]  # the clock starts with the ITimer, at the start of the traverse
+        late_s, count = f32(job.guards.late_sample_s), 0
+        expected_over = []
+        for k, t in enumerate(run.trap_start_s[:len(log)]):
+            clk = f32(math.floor((t - t0) * 1000.0 + 1e-6) / 1000.0)  # ClkRead: whole milliseconds
+            if f32(clk - f32(f32(k + 1) * f32(T))) > late_s:
+                count += 1
+            expected_over.append(str(count))
+        columns = ctx.columns
+        i_over = columns.index("overruns")
+        for k, (got, want) in enumerate(zip(log.text_rows, expected.rows[:len(log)])):
+            want = list(want)
+            want[i_over] = expected_over[k]
+            for c, a, b in zip(columns, got, want):
+                if a != b:
+                    stage.add(Mismatch(stage.name, k, c, a, b))
+        if count == 0:
+            stage.add(Mismatch(stage.name, None, "overruns", "no late sample", "late samples"))
+        check_envelope(stage, job, run, log)
+        for k, (a, b) in enumerate(zip(run.offsets_mm, expected.offsets_mm)):
+            if a != b:
+                stage.add(Mismatch(stage.name, k, "CorrWrite", repr(a), repr(b)))
+
+
+class StopMidTraverse(Stage):
+    name = "stop mid-traverse (UNDO)"
+    proves = ("stopped from outside halfway along the traverse, the entry routine's UNDO leaves no interrupt, no"
+              " correction connected and no file open, and every sample logged until then is the reference's")
+
+    def check(self, ctx: VerifyRun) -> None:
+        job, stage, nominal = ctx.job, self.result(ctx), ctx.nominal
+        if len(nominal.moves) < 3:
+            stage.add(Mismatch(stage.name, None, "motion", f"{len(nominal.moves)} motions", "a traverse to stop"))
+            return
+        traverse = nominal.moves[2]
+        stop_s = 0.5 * (traverse["t_start_s"] + traverse["t_end_s"])
+        run = ctx.run(job.plant(ctx.seed), stop_at_s=stop_s)
+        res = run.result
+
+        def bad(signal, got, want):
+            stage.add(Mismatch(stage.name, None, signal, got, want))
+
+        if not res.stopped_from_outside:
+            bad("stop", f"run ended ({res.stop_reason})", f"stopped from outside at {stop_s:.6g} s")
+        entry = job.entry_routine
+        if entry.lower() not in [r.lower() for r in res.undo_handlers_run]:
+            bad("UNDO", f"UNDO handlers run: {res.undo_handlers_run}", f"{entry}'s")
+        if res.live_interrupts:
+            bad("interrupt", f"{len(res.live_interrupts)} left: {res.live_interrupts}", "none (IDelete)")
+        if res.connected_corrections:
+            bad("path correction", f"still connected: {res.connected_corrections}", "disconnected (CorrDiscon)")
+        if res.open_files:
+            bad("log file", f"still open: {res.open_files}", "closed")
+        text = run.file_text(job.log_file)
+        log = parse_log(text, job.log_file) if text is not None else None
+        if log is None or len(log) == 0:
+            bad("log", "no samples", "the samples until the stop")
+            return
+        stage.samples = len(log)
+        rows = ctx.nominal_expected.rows
+        if not len(log) < len(rows):
+            bad("samples", str(len(log)), f"fewer than {len(rows)} (stopped halfway)")
+        for k, (got, want) in enumerate(zip(log.text_rows, rows)):
+            for c, a, b in zip(ctx.columns, got, want):
+                if a != b:
+                    stage.add(Mismatch(stage.name, k, c, a, b))
+
+
+# --------------------------------------------------------------------------- the lists
+@dataclass(frozen=True)
+class StageList:
+    """A kind of module's stages, in the order verify runs them, and what they ask of the kind: its reference
+    model (oracle.weld_expected: (job, n, seed, plant=, forces=, corr_reading=) -> Expected) and whether its
+    module closes the loop (a controller design; a step test runs a fixed schedule)."""
+
+    kind: str
+    stages: tuple[Stage, ...]
+    reference: Callable[..., Expected]
+    closes_the_loop: bool
+
+    def __iter__(self):
+        return iter(self.stages)
+
+
+REPLAY, CLOSED_LOOP, FITNESS = Replay(), ClosedLoop(), Fitness()
+OTHER_CORR_READING, STOP_MID_TRAVERSE = OtherCorrReading(), StopMidTraverse()
+
+WELD_STAGES = StageList("weld", (
+    REPLAY, CLOSED_LOOP, FITNESS, Float64(), RecordedForces(), Guards(weld_guard_cases),
+    OTHER_CORR_READING, LateSamples(), STOP_MID_TRAVERSE,
+), oracle.weld_expected, closes_the_loop=True)
+
+STEPTEST_STAGES = StageList("steptest", (
+    REPLAY, CLOSED_LOOP, FITNESS, STOP_MID_TRAVERSE, OTHER_CORR_READING,
+    Guards(steptest_guard_cases),
+), oracle.steptest_expected, closes_the_loop=False)
+
+_BY_KIND = {s.kind: s for s in (WELD_STAGES, STEPTEST_STAGES)}
+
+
+def stages_for(job: Job) -> StageList:
+    """The stage list of the job's kind of module: the one place verify picks it."""
+    return _BY_KIND[job.kind]
+
+
+def closes_the_loop(job: Job) -> bool:
+    """Does the job's module run the feedback controller (its design, its simulated behaviour, its comparison
+    in a cell), rather than a fixed schedule?"""
+    return stages_for(job).closes_the_loop
+
+
+def verify_program(program, text: str, job: Job, report: Report, seed: int | None, tolerances) -> None:
+    """Every stage of the job's list on the module, in order, into the report (tolerances: () -> the float64
+    tolerances)."""
+    stages = stages_for(job)
+    ctx = VerifyRun(program, text, job, seed, report, stages, tolerances)
+    for stage in stages:
+        stage.check(ctx)
