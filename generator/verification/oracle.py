@@ -1,6 +1,6 @@
 """What a job says its module must do: verify's oracle, apart from the runs that test it.
 
-From the job alone: the motion plan of the weld
+From the job alone: the module's exact text (as ``fswgen generate`` renders it), the motion plan of the weld
 cycle, the number of samples, the log's rows (the reference model's run, float32 through the same actuator as
 the cell, or float64) and its ``# key`` lines, the motions after a guard stop under each reading of ClearPath,
 and the safety envelope every run must keep to. Each check returns its problems; the stages
@@ -9,9 +9,11 @@ and the safety envelope every run must keep to. Each check returns its problems;
 
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass
 
+from fswgen.codegen.generate import render_jobs
 from fswgen.codegen.render import traverse_segments
 from fswgen.job import Job
 from fswgen.job import envelope as safety_envelope
@@ -21,6 +23,34 @@ from fswgen.reference.f32 import f32, numtostr
 from fswgen.reference.module_contract import CORR_TOL_MM, FAULT_NONE, LOG_DECIMALS, TRAVERSE_SEGMENT_S
 from fswgen.reference.simulate import run_samples
 from fswgen.reference.steptest import run_steptest
+
+
+# --------------------------------------------------------------------------- the module's text
+def job_module_text(job: Job) -> str:
+    """The module ``fswgen generate`` writes for the job (the same rendering, in the working directory's
+    project: the header names the job relative to it)."""
+    return render_jobs([job])[f"{job.stem}.mod"]
+
+
+@dataclass(frozen=True)
+class TextDifference:
+    line: int  # 1-based, the first line that differs
+    module: str | None  # the file's line there (None: the file ends before it)
+    job: str | None  # the job's module's line there (None: it ends before it)
+    changed_lines: int  # lines of the file removed or replaced, plus lines added
+
+
+def text_difference(data: bytes, expected: str) -> TextDifference | None:
+    """Where the module file's bytes first differ from the job's module as generate writes it (UTF-8); None:
+    the same, byte for byte."""
+    if data == expected.encode("utf-8"):
+        return None
+    got, want = data.decode("utf-8", errors="replace").split("\n"), expected.split("\n")
+    first = next((i for i, (a, b) in enumerate(zip(got, want)) if a != b), min(len(got), len(want)))
+    changed = sum(1 for ln in difflib.unified_diff(got, want, n=0, lineterm="")
+                  if ln[:1] in "+-" and not ln.startswith(("+++", "---")))
+    return TextDifference(first + 1, got[first] if first < len(got) else None,
+                          want[first] if first < len(want) else None, max(changed, 1))
 
 
 # --------------------------------------------------------------------------- the log

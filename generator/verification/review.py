@@ -438,7 +438,13 @@ def compare(name: str, old: Side | None, new: Side | None, gates: Gates, verify:
         diff = module_diff(old.committed, new.committed, name)
     notes = []
     if new and new.module and new.committed is not None and new.committed != new.module:
-        notes.append("the committed module is not what this job generates (stale or edited): run fswgen generate")
+        from fswgen.verification.oracle import text_difference
+
+        # the same comparison as verify's generated-text stage (the committed text was read as latin-1)
+        where = text_difference(new.committed.encode("latin-1"), new.module)
+        at = f"; first difference at line {where.line}" if where is not None else ""
+        notes.append(f"the committed module is not what this job generates (stale or edited{at}):"
+                     " run fswgen generate")
     mb = old.metrics if old else None
     ma = new.metrics if new else None
     entry = {

@@ -160,6 +160,26 @@ class Stage:
         raise NotImplementedError
 
 
+class GeneratedText(Stage):
+    name = "generated text"
+    proves = ("the file is, byte for byte, the module fswgen generate writes for the job: what the other stages"
+              " run is what goes to the robot")
+    behavioural = False
+
+    def check(self, ctx: VerifyRun) -> None:
+        res = self.result(ctx)
+        # the text was read as latin-1, which maps every byte to one character: encoding it gives the bytes back
+        diff = oracle.text_difference(ctx.text.encode("latin-1"), oracle.job_module_text(ctx.job))
+        if diff is None:
+            return
+        res.add(Mismatch(res.name, None, f"line {diff.line}", _quoted(diff.module), _quoted(diff.job)))
+        res.mismatches = diff.changed_lines
+
+
+def _quoted(line: str | None) -> str:
+    return "(end of file)" if line is None else f"`{line.strip()}`"
+
+
 class Replay(Stage):
     name = "replay"
     proves = "fed the reference run's forces open loop, the module logs and writes what the reference model does"
@@ -465,16 +485,16 @@ class StageList:
         return iter(self.stages)
 
 
-REPLAY, CLOSED_LOOP, FITNESS = Replay(), ClosedLoop(), Fitness()
+GENERATED_TEXT, REPLAY, CLOSED_LOOP, FITNESS = GeneratedText(), Replay(), ClosedLoop(), Fitness()
 OTHER_CORR_READING, STOP_MID_TRAVERSE = OtherCorrReading(), StopMidTraverse()
 
 WELD_STAGES = StageList("weld", (
-    REPLAY, CLOSED_LOOP, FITNESS, Float64(), RecordedForces(), Guards(weld_guard_cases),
+    GENERATED_TEXT, REPLAY, CLOSED_LOOP, FITNESS, Float64(), RecordedForces(), Guards(weld_guard_cases),
     OTHER_CORR_READING, LateSamples(), STOP_MID_TRAVERSE,
 ), oracle.weld_expected, closes_the_loop=True)
 
 STEPTEST_STAGES = StageList("steptest", (
-    REPLAY, CLOSED_LOOP, FITNESS, STOP_MID_TRAVERSE, OTHER_CORR_READING,
+    GENERATED_TEXT, REPLAY, CLOSED_LOOP, FITNESS, STOP_MID_TRAVERSE, OTHER_CORR_READING,
     Guards(steptest_guard_cases),
 ), oracle.steptest_expected, closes_the_loop=False)
 

@@ -1,7 +1,8 @@
 """fswgen verify: the proof, before upload, that a module does what its job says.
 
 Per module, the stages of the job's kind (fswgen.verification.stages: WELD_STAGES, STEPTEST_STAGES), in order:
-run in the RAPID interpreter's virtual cell, it logs and writes every signal bit for bit as the float32 reference model does, fed the
+the file is byte for byte the module ``fswgen generate`` writes for the job; run in the RAPID interpreter's
+virtual cell, it logs and writes every signal bit for bit as the float32 reference model does, fed the
 reference run's forces (replay) and driving the simulated plant (closed loop), and within tolerance of the
 float64 model; and the same holds for recorded forces the plant does not reach, for each guard tripped by a
 faulty sensor under both readings of ClearPath, on a robot whose CorrWrite reading is not the job's, with
@@ -24,7 +25,7 @@ from fswgen.reference import module_contract as contract
 from fswgen.reference.rapid import RapidError
 from fswgen.verification.report import Report, StageResult
 from fswgen.verification.stages import (
-    VerifyRun, closes_the_loop, compare_against, stages_for, verify_program,
+    GENERATED_TEXT, VerifyRun, closes_the_loop, compare_against, stages_for, verify_program,
 )
 
 # the job path is the rest of the line (it may hold spaces); modules generated before the modules could
@@ -152,6 +153,7 @@ def verify_cell(module_paths, main_path: Path | None = None, seed: int | None = 
         report = Report(module=name, job=job.display_path, kind=job.kind)
         reports.append(report)
         ctx = VerifyRun(program, text, job, seed, report, stages_for(job), load_tolerances)
+        GENERATED_TEXT.check(ctx)
         run = runs[job.entry_routine]
         if not run.motions:
             report.notes.append(f"{job.entry_routine} was not called by the cell's main program")

@@ -30,7 +30,7 @@ def test_two_welds_and_a_step_test_in_one_task_verify_against_the_reference():
     fig7, fig8, step = reports
     assert fig7.ok and fig8.ok, (fig7.first_problem(), fig8.first_problem())
     # each weld ran its whole traverse on its own plant: 200 mm at 2.18 and 2.6 mm/s, T = 0.1 s
-    assert [(s.name, s.samples) for s in fig7.stages] == [("cell", 917)]
+    assert [(s.name, s.samples) for s in fig7.stages] == [("generated text", 0), ("cell", 917)]
     assert [s.samples for s in fig8.stages if s.name == "cell"] == [769]
     assert step.notes == ["FswStep_steptest_run1 was not called by the cell's main program"]
 

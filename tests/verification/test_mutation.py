@@ -1,5 +1,7 @@
 """Mutation test of fswgen verify: change one numeric literal or one operator of a generated weld
-module and verify's behavioural stages must report a problem.
+module and verify's behavioural stages must report a problem (its generated-text stage fails every
+mutant by construction, so it is checked to, and then left out: the question is whether the runs
+would catch the change if the text were not compared).
 
 The module is fig7_constant as `fswgen generate` renders it (in memory, from the shipped job);
 each mutant is written to tmp_path and checked with verify_module(mutant, fig7's job). "Caught"
@@ -290,8 +292,12 @@ def write_job(raw: dict, path: Path) -> Path:
 
 
 # --------------------------------------------------------------------------- running verify
+_JOB_MODULES: dict = {}
+
+
 def problem(text: str, job: Path, tmp: Path) -> str | None:
-    """What verify_module reports about what the module does (None: every behavioural stage passes)."""
+    """What verify_module reports about what the module does (None: every behavioural stage passes). The
+    generated-text stage must fail exactly when the text is not the job's module."""
     mod = tmp / "mutant.mod"
     mod.write_text(text, encoding="latin-1")
     try:
@@ -300,6 +306,10 @@ def problem(text: str, job: Path, tmp: Path) -> str | None:
         return f"does not load: {exc}"
     except RapidRuntimeError as exc:
         return f"stops: {exc}"
+    if job not in _JOB_MODULES:
+        _JOB_MODULES[job] = render(load_job(job))
+    (generated,) = [s for s in rep.stages if not s.behavioural]
+    assert generated.ok == (text == _JOB_MODULES[job]), generated.first
     return None if rep.behaviour_ok else rep.first_problem()
 
 

@@ -389,3 +389,22 @@ def test_two_modules(project, tmp_path, capsys):
     (e,) = json.loads(out)["jobs"]
     assert e["module_changed"] and "-  LOCAL CONST num REF_LEVEL := 3.7;  ! reference force, kN" in e["module_diff"]
     assert e["verify"] == "ok" and e["design"]["before"] is None and "same job file" in e["errors"]["before"]
+
+
+def test_an_edited_committed_module_is_named_with_its_first_differing_line(project, capsys):
+    """The committed module edited by hand (a line no run can see): review verifies the module the job
+    generates, and says the committed one is not it, at which line (verify's generated-text comparison)."""
+    mod = project / "rapid_out" / "gain.mod"
+    old = mod.read_text(encoding="utf-8")
+    lines = old.split("\n")
+    at = next(i for i, ln in enumerate(lines) if ln == "  ENDTRAP")
+    try:
+        mod.write_text("\n".join(lines[:at] + ['    IF CDate() <> "2000-01-01" d := 9;'] + lines[at:]), encoding="utf-8")
+        with cwd(project):
+            rc, out, _ = run(capsys, "review", "gain", "--json")
+        (e,) = json.loads(out)["jobs"]
+        assert e["notes"] == [f"the committed module is not what this job generates (stale or edited; first"
+                              f" difference at line {at + 1}): run fswgen generate"]
+        assert e["verify"] == "ok" and e["module_changed"]
+    finally:
+        mod.write_text(old, encoding="utf-8")

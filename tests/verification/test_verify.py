@@ -1,6 +1,6 @@
 """fswgen verify and fswgen run.
 
-verify: every module in rapid_out/ equals the float32 reference bit for bit
+verify: every module in rapid_out/ is the text its job generates, and equals the float32 reference bit for bit
 in both stages (replay of the reference run's force, then the closed loop) and the float64 reference within
 generator/verify_tolerances.toml; the CLI exits 0 on rapid_out/ and 1, naming the first k and
 signal, on a module with one constant changed.
@@ -67,8 +67,9 @@ def test_every_module_in_rapid_out_verifies(module):
     assert rep.notes == [], rep.notes  # the module was generated from this version of its job
     assert rep.overruns == 0
     names = [s.name for s in rep.stages]
-    assert names[:2] == ["replay", "closed_loop"], names  # both stages ran (then any further stages)
-    replay, closed = rep.stages[:2]
+    # the text first, then both runs (then any further stages)
+    assert names[:3] == ["generated text", "replay", "closed_loop"], names
+    replay, closed = rep.stages[1:3]
     assert replay.samples == closed.samples > 0
     if rep.kind == "weld":
         assert module.stem in WELDS
@@ -82,11 +83,13 @@ def test_every_module_in_rapid_out_verifies(module):
 
 
 def test_verify_notices_a_module_generated_from_another_job(tmp_path):
-    """fig9's module checked against fig7's job: a note on the hash, and what it does is not what fig7's
-    job asks."""
+    """fig9's module checked against fig7's job: a note on the hash, the text is not fig7's module, and what
+    it does is not what fig7's job asks."""
     rep = verify_module(REPO_ROOT / "rapid_out" / "fig9_sine.mod", FIG7_JOB)
     assert not rep.ok and not rep.behaviour_ok
     assert any("was not generated from this version" in n for n in rep.notes)
+    text = next(s for s in rep.stages if s.name == "generated text")
+    assert not text.ok and text.first.signal.startswith("line ")
 
 
 # --------------------------------------------------------------------------- fswgen verify
@@ -149,7 +152,8 @@ def test_cli_verify_json_keys(tmp_path):
     good, bad = json.loads(r.stdout)
     for rep in (good, bad):
         assert set(rep) == REPORT_KEYS
-        assert list(rep["stages"])[:2] == ["replay", "closed_loop"]  # then any further stages (guards)
+        # then any further stages (guards)
+        assert list(rep["stages"])[:3] == ["generated text", "replay", "closed_loop"]
         for st in rep["stages"].values():
             assert set(st) == STAGE_KEYS and st["proves"]
         assert rep["kind"] == "weld" and rep["job"].endswith("fig7_constant.toml")
@@ -163,6 +167,35 @@ def test_cli_verify_json_keys(tmp_path):
     assert first == {"stage": "replay", "k": 0, "signal": "r_kN", "module": "3.800000", "reference": "3.700000"}
     assert bad["stages"]["replay"]["mismatches"] >= 917  # r_kN differs in every sample
     assert bad["first_problem"].startswith("replay: k=0 r_kN: module 3.800000, reference 3.700000")
+
+
+def test_an_edit_no_run_can_see_fails_the_generated_text_naming_the_line(tmp_path):
+    """The simulated calendar is fixed, so a date test in the trap changes nothing any run shows; the file is
+    still not the module the job generates: verify fails, naming the added line."""
+    text = FIG7_MOD.read_text(encoding="latin-1")
+    trap_end = text.index("  ENDTRAP\n")
+    line = text[:trap_end].count("\n") + 1
+    mod = tmp_path / "fig7_constant.mod"
+    mod.write_text(text[:trap_end] + '    IF CDate() <> "2000-01-01" d := 9;\n' + text[trap_end:], encoding="latin-1")
+    rep = verify_module(mod, FIG7_JOB)
+    assert rep.behaviour_ok and not rep.ok  # every run is the reference's; the text is not the job's module
+    assert [s.name for s in rep.stages if not s.ok] == ["generated text"]
+    assert rep.first_problem() == (f'generated text: line {line}: module `IF CDate() <> "2000-01-01" d := 9;`,'
+                                   " reference `ENDTRAP`")
+    r = fswgen("verify", mod, "--job", FIG7_JOB)
+    assert r.returncode == 1 and "DIFFERS in generated text;" in r.stdout, r.stdout
+
+
+def test_the_generated_text_stage_passes_the_job_module_wherever_the_job_lies(tmp_path):
+    """A job outside any project: the module fswgen generate writes there verifies from another folder too
+    (the header names the job by its absolute path, as generate does)."""
+    job = tmp_path / "jobs" / "fig7_copy.toml"
+    job.parent.mkdir()
+    job.write_text(FIG7_JOB.read_text(encoding="utf-8"), encoding="utf-8")
+    r = fswgen("generate", job, "--out", tmp_path / "out", cwd=REPO_ROOT)
+    assert r.returncode == 0, r.stdout + r.stderr
+    rep = verify_module(tmp_path / "out" / "fig7_copy.mod")
+    assert rep.ok, rep.first_problem()
 
 
 def test_cli_verify_module_that_stops_with_a_run_time_error(tmp_path):
