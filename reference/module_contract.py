@@ -55,7 +55,8 @@ LOG_COLUMNS = {
              "overruns"),
     "steptest": ("k", "t_s", "F_raw_kN", "d_cmd_mm"),
 }
-#: columns a reader does without: logs of modules older than these columns (fault: issue 6)
+#: columns a reader does without: logs of modules older than these columns (fault came with the guards,
+#: overruns with the late-sample count)
 LOG_OPTIONAL_COLUMNS = {"weld": ("fault", "overruns"), "steptest": ()}
 #: the decimals NumToStr writes each column with (a column has the same decimals in both logs)
 LOG_DECIMALS = {

@@ -45,6 +45,8 @@ class VerifyRun:
     stages: StageList
     #: () -> verify's per-signal float64 tolerances by kind (generator/verify_tolerances.toml)
     tolerances: Callable[[], dict]
+    #: the nominal run's log, once the closed-loop stage read it (None: it could not be read)
+    nominal_log: object = None
 
     @cached_property
     def n(self) -> int:
@@ -71,9 +73,6 @@ class VerifyRun:
     def nominal(self):
         """The module in closed loop on the job's plant."""
         return self.run(self.job.plant(self.seed))
-
-    #: the nominal run's log, once the closed-loop stage read it (None: it could not be read)
-    nominal_log: object = None
 
 
 def compare_run(stage: StageResult, job: Job, run, expected: Expected, columns, *, motion=None,

@@ -37,7 +37,8 @@ def test_two_welds_and_a_step_test_in_one_task_verify_against_the_reference():
 
 def test_a_cell_run_notices_a_changed_module(tmp_path):
     bad = tmp_path / "fig8_steps.mod"
-    bad.write_text((OUT / "fig8_steps.mod").read_text().replace("  LOCAL CONST num G2 := ", "  LOCAL CONST num G2 := 0.01 + "))
+    bad.write_text((OUT / "fig8_steps.mod").read_text().replace("  LOCAL CONST num G2 := ",
+                                                                "  LOCAL CONST num G2 := 0.01 + "))
     assert bad.read_text() != (OUT / "fig8_steps.mod").read_text()
     fig7, fig8 = verify_cell([OUT / "fig7_constant.mod", bad], CELL_MAIN)
     assert fig7.ok and not fig8.behaviour_ok
@@ -70,20 +71,23 @@ def test_without_undo_a_stop_leaves_all_three_behind():
     job = load_job("fig7_constant")
     run = run_cell(_fig7_program(text), job.wiring(), job.plant(), stop_at_s=40.0)
     res = run.result
-    assert len(res.live_interrupts) == 1 and len(res.connected_corrections) == 1 and res.open_files == ["fig7_constant.csv"]
+    assert len(res.live_interrupts) == 1 and len(res.connected_corrections) == 1
+    assert res.open_files == ["fig7_constant.csv"]
 
 
 def test_error_handler_takes_the_tool_out_reports_and_cleans_up():
     # a run-time error in the entry routine mid-traverse (division by zero at segment 30)
-    text = FIG7.read_text().replace("      trav_seg := trav_seg + 1;\n",
-                                    "      trav_seg := trav_seg + 1;\n      IF trav_seg = 30 trav_seg := trav_seg / 0;\n", 1)
+    text = FIG7.read_text().replace(
+        "      trav_seg := trav_seg + 1;\n",
+        "      trav_seg := trav_seg + 1;\n      IF trav_seg = 30 trav_seg := trav_seg / 0;\n", 1)
     main = ("MODULE CellMain\n  PROC main()\n    FswWeld_fig7_constant;\n  ERROR\n    TPWrite \"cell: weld failed\";\n"
             "    RETURN;\n  ENDPROC\nENDMODULE\n")
     job = load_job("fig7_constant")
     run = run_cell(_fig7_program(text, main), job.wiring(), job.plant())
     res = run.result
     assert res.live_interrupts == [] and res.connected_corrections == [] and res.open_files == []
-    assert res.tp_lines[0].startswith("FSW: the weld stopped on run-time error ") and res.tp_lines[-1] == "cell: weld failed"
+    assert res.tp_lines[0].startswith("FSW: the weld stopped on run-time error ")
+    assert res.tp_lines[-1] == "cell: weld failed"
     moves = run.moves
     assert [m["corr"] for m in moves] == [False, False, True, False, False]
     exit_, up = moves[3], moves[4]
@@ -112,7 +116,10 @@ def test_guard_stop_is_safe_under_both_clearpath_readings(mode):
     fault_t = run.trap_start_s[-1]
     ended_after_s = moves[3]["t_start_s"] - fault_t
     # ClearPath ends the MoveL at once; resumed, the MoveL ends with its segment, within 1 s
-    assert ended_after_s == pytest.approx(0.0, abs=1e-6) if mode == "ends_motion" else 0.0 <= ended_after_s <= 1.0 + 1e-6
+    if mode == "ends_motion":
+        assert ended_after_s == pytest.approx(0.0, abs=1e-6)
+    else:
+        assert 0.0 <= ended_after_s <= 1.0 + 1e-6
     assert moves[3]["start_mm"][0] <= 2.18 * (fault_t - moves[2]["t_start_s"] + 1.0) + 1e-3
     # the tool ends above the plate, straight up from where the traverse ended
     assert moves[-1]["target_mm"][2] == pytest.approx(5.0, abs=1e-3)

@@ -4,7 +4,6 @@ work object, and the job named in a module's header whatever its file name."""
 
 from __future__ import annotations
 
-import math
 import tomllib
 from dataclasses import replace
 from pathlib import Path
@@ -56,14 +55,15 @@ def _fig7(**robot) -> dict:
     return raw
 
 
-# --------------------------------------------------------------------------- findings: modules that verified ok and were unfit
+# --------------------------------------------------------------------------- modules that verified ok and were unfit
 def test_an_overrun_in_the_nominal_run_fails(tmp_path):
     # finding: a module too slow for its period verified "ok ... 916 overrun(s)". The same
     # computation with 2500 idle loop passes in the trap (2500 * 50 us > T = 0.1 s): every log
     # line is still the reference's, but the trap cannot keep its period
     text = FIG7_MOD.read_text()
-    slow = text.replace("  LOCAL TRAP TrSample\n    VAR num j;\n",
-                        "  LOCAL TRAP TrSample\n    VAR num j;\n    FOR i FROM 1 TO 2500 DO\n      j := i;\n    ENDFOR\n", 1)
+    slow = text.replace(
+        "  LOCAL TRAP TrSample\n    VAR num j;\n",
+        "  LOCAL TRAP TrSample\n    VAR num j;\n    FOR i FROM 1 TO 2500 DO\n      j := i;\n    ENDFOR\n", 1)
     assert slow != text
     mod = tmp_path / "fig7_slow.mod"
     mod.write_text(slow)

@@ -5,9 +5,9 @@ would catch the change if the text were not compared).
 
 The module is fig7_constant as `fswgen generate` renders it (in memory, from the shipped job);
 each mutant is written to tmp_path and checked with verify_module(mutant, fig7's job). "Caught"
-means verify reports a problem in what the module does: a report whose behavioural stages fail, a VerifyInputError (the mutant does not
-load, `fswgen verify` exit 2) or a RapidRuntimeError escaping verify_module (the mutant stops with
-a run-time error; see the xfail in test_verify.py: the CLI then prints a traceback).
+means verify reports a problem in what the module does: a report whose behavioural stages fail, a
+VerifyInputError (the mutant does not load, `fswgen verify` exit 2) or a RapidRuntimeError escaping
+verify_module (the mutant stops with a run-time error; the CLI reports it as a failed module).
 
 (a) every numeric literal outside comments and strings (CONST values, statement literals,
     robtarget and speeddata components, NumToStr decimals) becomes a different value: an integer
@@ -215,7 +215,8 @@ EQUIVALENT_PARTS = {
 
 JOB_CONSTANT = {
     # fig7's reference is constant: RefAt returns REF_LEVEL whatever its argument
-    (None, "CONST PREVIEW", "#literal", 0): "constant reference: RefAt ignores its argument (r_kN logs r_0 at preview 0)",
+    (None, "CONST PREVIEW", "#literal", 0):
+        "constant reference: RefAt ignores its argument (r_kN logs r_0 at preview 0)",
     ("InitCtrl", "r_0 := RefAt(PREVIEW - 1);", "1", 0): "constant reference",
     ("InitCtrl", "r_1 := RefAt(PREVIEW - 2);", "2", 0): "constant reference",
     (T, "r_n := RefAt(k + 1 + PREVIEW);", "1", 0): "constant reference",
@@ -269,7 +270,8 @@ def exercise_raw() -> dict:
     """fig7 with every constant the JOB_CONSTANT survivors hide made to matter (b2 = Table 2's,
     F_SCALE 0.5 and F_OFFSET 0.25, steps with preview 3 whose first samples differ, so that
     RefAt(PREVIEW - 1) and RefAt(PREVIEW - 2) differ from their mutants) and a reference that
-    drives the depth to D_MAX (5.0 kN: beyond what the plant reaches there, and 0.5 kN below the force abort as the envelope asks), then to D_MIN (2.5 kN), then steps down to 1.7 kN while the
+    drives the depth to D_MAX (5.0 kN: beyond what the plant reaches there, and 0.5 kN below the
+    force abort as the envelope asks), then to D_MIN (2.5 kN), then steps down to 1.7 kN while the
     depth rests at D_MIN (u <= 0 without the rate limit acting, so the ELSE branch's limited shows);
     low noise and D0 near the steady depth so the first sample is not rate-limited."""
     raw = tomllib.loads(FIG7_JOB.read_text(encoding="utf-8"))
@@ -452,7 +454,8 @@ def test_job_constant_and_not_exercised_survivors_are_caught_where_they_matter(e
     wanted = list(JOB_CONSTANT) + list(NOT_EXERCISED)
     missing = [k for k in wanted if k not in by_key]
     assert not missing, missing
-    missed = [by_key[k].describe(lines) for k in wanted if verify_problem(by_key[k].apply(lines), job, tmp_path) is None]
+    missed = [by_key[k].describe(lines) for k in wanted
+              if verify_problem(by_key[k].apply(lines), job, tmp_path) is None]
     assert not missed, "not caught even where they matter:\n" + "\n".join(missed)
 
 

@@ -179,7 +179,8 @@ def test_gain_change_design_and_metric_deltas(review_json, tmp_path, capsys):
     for key in ("std_N", "mae_kN"):
         pct = (sim_a[key] - sim_b[key]) / sim_b[key] * 100.0
         assert e["metrics"]["change_pct"][key] == pytest.approx(pct, rel=1e-12)
-    # zeta 0.9 -> 0.8 makes the paper's design less robust (docs/verification.md: 26 -> 30 unstable on eq. 16 and Table 2)
+    # zeta 0.9 -> 0.8 makes the paper's design less robust (docs/verification.md: 26 -> 30 unstable on eq. 16
+    # and Table 2)
     assert (e["robust"]["before"]["unstable"], e["robust"]["after"]["unstable"]) == (26, 30)
     assert "worst rho 1.2421 -> 1.2669" in e["verdict"]
 
@@ -224,8 +225,10 @@ def test_markdown_matches_golden_and_is_tables(project, capsys, request):
     assert modules == {"jobs/gain.toml": "changed", "jobs/noise.toml": "unchanged", "jobs/ref.toml": "changed"}
     keys = [t for t in tables if t[0] == ["job key", "before", "after"]]
     assert [t[1:] for t in keys] == [[["`design.zeta`", "0.9", "0.8"]], [["`plant.noise_std_kN`", "0.12", "0.2"]],
-                                     [["`reference.durations_s`", "unset", "[2.0, 10.0]"], ["`reference.kind`", '"constant"', '"steps"'],
-                                      ["`reference.level_kN`", "3.7", "unset"], ["`reference.levels_kN`", "unset", "[3.7, 3.9]"]]]
+                                     [["`reference.durations_s`", "unset", "[2.0, 10.0]"],
+                                      ["`reference.kind`", '"constant"', '"steps"'],
+                                      ["`reference.level_kN`", "3.7", "unset"],
+                                      ["`reference.levels_kN`", "unset", "[3.7, 3.9]"]]]
     behaviour = [t for t in tables if t[0][0].startswith("simulated behaviour")]
     assert len(behaviour) == 3 and all(len(row) == 4 for t in behaviour for row in t)
 
@@ -399,7 +402,8 @@ def test_an_edited_committed_module_is_named_with_its_first_differing_line(proje
     lines = old.split("\n")
     at = next(i for i, ln in enumerate(lines) if ln == "  ENDTRAP")
     try:
-        mod.write_text("\n".join(lines[:at] + ['    IF CDate() <> "2000-01-01" d := 9;'] + lines[at:]), encoding="utf-8")
+        edited = lines[:at] + ['    IF CDate() <> "2000-01-01" d := 9;'] + lines[at:]
+        mod.write_text("\n".join(edited), encoding="utf-8")
         with cwd(project):
             rc, out, _ = run(capsys, "review", "gain", "--json")
         (e,) = json.loads(out)["jobs"]
