@@ -43,8 +43,8 @@ class VerifyRun:
     seed: int | None
     report: Report
     stages: StageList
-    #: () -> verify's per-signal float64 tolerances by kind (generator/verify_tolerances.toml)
-    tolerances: Callable[[], dict]
+    #: verify's per-signal float64 tolerances by kind of module (generator/verify_tolerances.toml)
+    tolerances: dict
     #: the nominal run's log, once the closed-loop stage read it (None: it could not be read)
     nominal_log: object = None
 
@@ -234,7 +234,7 @@ class Float64(Stage):
         if ctx.nominal_log is None:
             return
         samples, _, _ = oracle.reference_weld(ctx.job, ctx.n, "float64", ctx.seed)
-        tolerances = ctx.tolerances()[ctx.job.kind]
+        tolerances = ctx.tolerances[ctx.job.kind]
         for c in ctx.columns:
             module = ctx.nominal_log.column(c)
             worst, k_worst = 0.0, None
@@ -511,9 +511,9 @@ def closes_the_loop(job: Job) -> bool:
     return stages_for(job).closes_the_loop
 
 
-def verify_program(program, text: str, job: Job, report: Report, seed: int | None, tolerances) -> None:
-    """Every stage of the job's list on the module, in order, into the report (tolerances: () -> the float64
-    tolerances)."""
+def verify_program(program, text: str, job: Job, report: Report, seed: int | None, tolerances: dict) -> None:
+    """Every stage of the job's list on the module, in order, into the report (tolerances: the float64
+    stage's, by kind of module)."""
     stages = stages_for(job)
     ctx = VerifyRun(program, text, job, seed, report, stages, tolerances)
     for stage in stages:

@@ -108,7 +108,8 @@ def verify_module(path: Path, job_path: Path | None = None, seed: int | None = N
     if contract.LOG_KEY_LINE.format(key="hash", value=job.source_hash) not in text:
         report.notes.append(f"module was not generated from this version of {job.display_path}"
                             f" (hash {job.source_hash})")
-    verify_program(program, text, job, report, seed, load_tolerances)
+    # an installation without its data files is named before anything runs
+    verify_program(program, text, job, report, seed, load_tolerances())
     return report
 
 
@@ -148,11 +149,11 @@ def verify_cell(module_paths, main_path: Path | None = None, seed: int | None = 
     welds = {j.entry_routine: (j.wiring(), j.plant(seed)) for j in jobs}
     devices = sorted({d for j in jobs for d in j.file_devices()})
     runs = run_cell_task(program, welds, devices=devices)
-    reports = []
+    reports, tolerances = [], load_tolerances()
     for (text, name), job in zip(texts, jobs):
         report = Report(module=name, job=job.display_path, kind=job.kind)
         reports.append(report)
-        ctx = VerifyRun(program, text, job, seed, report, stages_for(job), load_tolerances)
+        ctx = VerifyRun(program, text, job, seed, report, stages_for(job), tolerances)
         GENERATED_TEXT.check(ctx)
         run = runs[job.entry_routine]
         if not run.motions:
