@@ -1,4 +1,5 @@
-"""`fswgen verify`: run modules in the interpreter and compare with the reference model."""
+"""`fswgen verify`: check that each module is the one its job generates, run it in the interpreter and compare
+with the reference model (fswgen.verification; the report formats what is printed)."""
 
 from __future__ import annotations
 
@@ -6,7 +7,8 @@ from fswgen.cli.common import RunInputError
 
 
 def register(sub) -> None:
-    v = sub.add_parser("verify", help="run modules in the interpreter and compare with the reference model")
+    v = sub.add_parser("verify", help="check that modules are their jobs' text, run them in the interpreter and"
+                                       " compare with the reference model")
     v.add_argument("modules", nargs="*", help="default: every module in the project's output folder (rapid_out/)")
     v.add_argument("--job", help="compare against this job instead of the one in the module header")
     v.add_argument("--seed", type=int, help="plant noise seed (default: the job's)")
