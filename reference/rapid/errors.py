@@ -55,7 +55,7 @@ ERR_NAMES = [
 ERRNUM = {name: float(1000 + i) for i, name in enumerate(ERR_NAMES)}
 # ABB's other errnums (abb_names.ERRNUMS): constants a program may compare ERRNO with (or RAISE);
 # the interpreter itself never raises them.
-for _i, (_name, _) in enumerate(sorted(_abb.ERRNUMS.values())):
+for _i, _name in enumerate(sorted(_abb.ERRNUMS.values())):
     ERRNUM.setdefault(_name.upper(), float(2000 + _i))
 ERRNAME = {v: k for k, v in ERRNUM.items()}
 

@@ -1,4 +1,4 @@
-"""Pendant dialogs answered from a script: TPReadFK, TPReadNum, TPReadDnum, UIMsgBox,
+"""The FlexPendant: TPWrite, TPErase, and dialogs answered from a script: TPReadFK, TPReadNum, TPReadDnum, UIMsgBox,
 UIMessageBox, UINumEntry, UIAlphaEntry (DESIGN.md, "Pendant dialogs").
 
 The operator is a list of answers (``VirtualController(pendant_answers=[...])``, ``fswgen run
@@ -10,54 +10,58 @@ from __future__ import annotations
 import collections
 import math
 
-from . import rtypes as T
 from . import runtime as RT
+from .calls import call, call_all, no_effect
 from .errors import ERRNUM, FatalError, run_error
-from .lib_common import add_consts, add_errors, add_types, call_gen, parse_num
+from .registry import builtin
 
 TIMEOUT = "<timeout>"     # a scripted answer: the operator does not answer (until \MaxTime)
 
-add_errors("ERR_TP_MAXTIME", "ERR_TP_DIBREAK", "ERR_TP_DOBREAK", "ERR_TP_NO_CLIENT",
-           "ERR_UI_INITVALUE", "ERR_UI_MAXMIN", "ERR_UI_NOTINT")
-add_types(aliases={"btnres": "num", "buttondata": "num", "icondata": "num"})
-# listitem (UIListView): a predefined record [image, text] (recalled)
-T.RECORDS.setdefault("listitem", [("image", "string"), ("text", "string")])
-T.FIELD_INDEX.setdefault("listitem", {"image": 0, "text": 1})
 # Values as recalled from ABB's data type pages (programs compare with the names).
 _BUTTONS = {-1.0: [], 0.0: ["OK"], 1.0: ["Abort", "Retry", "Ignore"], 2.0: ["OK", "Cancel"],
             3.0: ["Retry", "Cancel"], 4.0: ["Yes", "No"], 5.0: ["Yes", "No", "Cancel"]}
 _RESULT = {"OK": 1.0, "Abort": 2.0, "Retry": 3.0, "Ignore": 4.0, "Cancel": 5.0, "Yes": 6.0, "No": 7.0}
-add_consts({
-    "btnNone": ("num", -1), "btnOK": ("num", 0), "btnAbrtRtryIgn": ("num", 1), "btnOKCancel": ("num", 2),
-    "btnRetryCancel": ("num", 3), "btnYesNo": ("num", 4), "btnYesNoCancel": ("num", 5),
-    "resUnkwn": ("num", 0), **{f"res{k}": ("num", v) for k, v in _RESULT.items()},
-    "iconNone": ("num", 0), "iconInfo": ("num", 1), "iconWarning": ("num", 2), "iconError": ("num", 3),
-    "iconQuestion": ("num", 4), "stEmpty": ("string", ""),
-})
+for _name in ("btnres", "buttondata", "icondata"):
+    builtin(_name, "type", value="num")
+# listitem (UIListView): a predefined record [image, text] (recalled)
+builtin("listitem", "type", value=[("image", "string"), ("text", "string")])
+for _name, _value in {
+    "btnNone": -1, "btnOK": 0, "btnAbrtRtryIgn": 1, "btnOKCancel": 2, "btnRetryCancel": 3, "btnYesNo": 4,
+    "btnYesNoCancel": 5, "resUnkwn": 0, **{f"res{k}": v for k, v in _RESULT.items()},
+    "iconNone": 0, "iconInfo": 1, "iconWarning": 2, "iconError": 3, "iconQuestion": 4,
+}.items():
+    builtin(_name, "data", value=("num", _value))
+builtin("stEmpty", "data", value=("string", ""))
 
 _BREAKS = "\\num MaxTime, \\signaldi DIBreak, \\signaldo DOBreak, \\VAR errnum BreakFlag"
 _TEXT = "\\string Header, \\string Message | \\string MsgArray{*}, \\switch Wrap, \\icondata Icon"
 
 
-def register(proc, func) -> None:
-    proc("TPReadFK", "INOUT num TPAnswer, string TPText, string TPFK1, string TPFK2, string TPFK3, "
-                     "string TPFK4, string TPFK5, " + _BREAKS, call_gen("_b_tpreadfk"))
-    proc("TPReadNum", "INOUT num TPAnswer, string TPText, " + _BREAKS, call_gen("_b_tpreadnum"))
-    proc("TPReadDnum", "INOUT dnum TPAnswer, string TPText, " + _BREAKS, call_gen("_b_tpreaddnum"),
-         irc5=True)
-    proc("UIMsgBox", "\\string Header, string MsgLine1, \\string MsgLine2, \\string MsgLine3, "
-                     "\\string MsgLine4, \\string MsgLine5, \\switch Wrap, \\buttondata Buttons, "
-                     "\\icondata Icon, \\string Image, \\VAR btnres Result, " + _BREAKS,
-         call_gen("_b_uimsgbox"))
-    func("UIMessageBox", _TEXT + ", \\buttondata Buttons | \\string BtnArray{*}, \\btnres DefaultBtn, "
-                         "\\string Image, " + _BREAKS, "num", call_gen("_b_uimessagebox", "num"))
-    func("UINumEntry", _TEXT + ", \\num InitValue, \\num MinValue, \\num MaxValue, \\switch AsInteger, "
-         + _BREAKS, "num", call_gen("_b_uinumentry", "num"))
-    func("UIListView", "\\VAR btnres Result, \\string Header, listitem ListItems{*}, \\buttondata Buttons | "
-                       "\\string BtnArray{*}, \\icondata Icon, \\num DefaultIndex, " + _BREAKS, "num",
-         call_gen("_b_uilistview", "num"))
-    func("UIAlphaEntry", _TEXT + ", \\string InitString, " + _BREAKS, "string",
-         call_gen("_b_uialphaentry", "string"))
+_BREAK_ERRORS = ("ERR_TP_MAXTIME", "ERR_TP_DIBREAK", "ERR_TP_DOBREAK", "ERR_TP_NO_CLIENT")
+builtin("TPWrite", "instruction", "string String, \\num Num | \\bool Bool | \\pos Pos | \\orient Orient | "
+        "\\dnum Dnum", code=call("_b_tpwrite", "string", "num", "bool", "pos", "orient", "dnum"))
+# The pendant's screen is not modelled (tp_lines is what was written): nothing to erase.
+builtin("TPErase", "instruction", code=no_effect)
+builtin("TPReadFK", "instruction", "INOUT num TPAnswer, string TPText, string TPFK1, string TPFK2, string TPFK3, "
+        "string TPFK4, string TPFK5, " + _BREAKS, code=call_all("_b_tpreadfk"), errors=_BREAK_ERRORS)
+builtin("TPReadNum", "instruction", "INOUT num TPAnswer, string TPText, " + _BREAKS, code=call_all("_b_tpreadnum"),
+        errors=_BREAK_ERRORS)
+builtin("TPReadDnum", "instruction", "INOUT dnum TPAnswer, string TPText, " + _BREAKS,
+        code=call_all("_b_tpreaddnum"), errors=_BREAK_ERRORS, irc5_only=True)
+builtin("UIMsgBox", "instruction", "\\string Header, string MsgLine1, \\string MsgLine2, \\string MsgLine3, "
+        "\\string MsgLine4, \\string MsgLine5, \\switch Wrap, \\buttondata Buttons, "
+        "\\icondata Icon, \\string Image, \\VAR btnres Result, " + _BREAKS, code=call_all("_b_uimsgbox"),
+        errors=_BREAK_ERRORS)
+builtin("UIMessageBox", "function", _TEXT + ", \\buttondata Buttons | \\string BtnArray{*}, \\btnres DefaultBtn, "
+        "\\string Image, " + _BREAKS, returns="num", code=call_all("_b_uimessagebox"), errors=_BREAK_ERRORS)
+builtin("UINumEntry", "function", _TEXT + ", \\num InitValue, \\num MinValue, \\num MaxValue, \\switch AsInteger, "
+        + _BREAKS, returns="num", code=call_all("_b_uinumentry"),
+        errors=_BREAK_ERRORS + ("ERR_UI_INITVALUE", "ERR_UI_MAXMIN", "ERR_UI_NOTINT"))
+builtin("UIListView", "function", "\\VAR btnres Result, \\string Header, listitem ListItems{*}, "
+        "\\buttondata Buttons | \\string BtnArray{*}, \\icondata Icon, \\num DefaultIndex, " + _BREAKS,
+        returns="num", code=call_all("_b_uilistview"), errors=_BREAK_ERRORS)
+builtin("UIAlphaEntry", "function", _TEXT + ", \\string InitString, " + _BREAKS, returns="string",
+        code=call_all("_b_uialphaentry"), errors=_BREAK_ERRORS)
 
 
 def _set(ref, value):
@@ -81,6 +85,10 @@ class PendantMixin:
         self.tp_lines.append(line)
         if self.hooks.tpwrite is not None:
             self.hooks.tpwrite(line)
+
+    def _b_tpwrite(self, s, num, bool_, pos, orient, dnum):
+        self.io_count += 1
+        self._tp_line(s + RT.fmt_optional(num, bool_, pos, orient, dnum))
 
     def _ask(self, kind, lines, maxtime, dibreak, dobreak, breakflag):
         """Show a dialog and take the next answer. Returns the answer text, or None when a break
@@ -123,7 +131,7 @@ class PendantMixin:
         raise FatalError("ERR_ANSWER", f"pendant answer {self._answer_no} {ans!r} for {kind}: {why}")
 
     def _number(self, kind, ans, dnum=False) -> float:
-        v = parse_num(ans, dnum)
+        v = RT.parse_num(ans, dnum)
         if v is None:
             self._bad_answer(kind, ans, "not a number (or outside the range of a num)")
         return v

@@ -1,4 +1,4 @@
-"""Pose and orientation math of RAPID (issue 13): PoseMult, PoseInv, PoseVect, OrientZYX, EulerZYX,
+"""Pose and orientation math: Offs, PoseMult, PoseInv, PoseVect, OrientZYX, EulerZYX,
 NOrient, RelTool, DefFrame, DefDFrame, Distance, DotProd, CrossProd, VectMagn and the operators
 pos * pos (vector product), orient * orient (linking of rotations), -pos (DESIGN.md, "Library").
 
@@ -12,7 +12,9 @@ from __future__ import annotations
 import math
 
 from . import runtime as RT
+from .calls import call
 from .errors import run_error
+from .registry import builtin
 
 _f = RT.f32
 _D2R = math.pi / 180.0
@@ -254,28 +256,34 @@ NS = {"_b_posemult": b_posemult, "_b_poseinv": b_poseinv, "_b_posevect": b_posev
       "_b_vectmagn": b_vectmagn, "_b_orientmult": b_orientmult, "_b_posneg": b_posneg}
 
 
-def register(func, fsimple):
-    """Add the pose functions to the built-in table (compiler._builtins)."""
-    func("PoseMult", "pose Pose1, pose Pose2", "pose", fsimple("_b_posemult", ["pose1", "pose2"], "pose"))
-    func("PoseInv", "pose Pose", "pose", fsimple("_b_poseinv", ["pose"], "pose"))
-    func("PoseVect", "pose Pose, pos Pos", "pos", fsimple("_b_posevect", ["pose", "pos"], "pos"))
-    func("OrientZYX", "num ZAngle, num YAngle, num XAngle", "orient",
-         fsimple("_b_orientzyx", ["zangle", "yangle", "xangle"], "orient"))
-    func("EulerZYX", "\\switch X | \\switch Y | \\switch Z, orient Rotation", "num",
-         fsimple("_b_eulerzyx", ["x", "y", "z", "rotation"], "num"))
-    func("NOrient", "orient Rotation", "orient", fsimple("_b_norient", ["rotation"], "orient"))
-    func("RelTool", "robtarget Point, num Dx, num Dy, num Dz, \\num Rx, \\num Ry, \\num Rz", "robtarget",
-         fsimple("_b_reltool", ["point", "dx", "dy", "dz", "rx", "ry", "rz"], "robtarget"))
-    func("DefFrame", "robtarget NewP1, robtarget NewP2, robtarget NewP3, \\num Origin", "pose",
-         fsimple("_b_defframe", ["newp1", "newp2", "newp3", "origin"], "pose"))
-    func("DefDFrame", "robtarget OldP1, robtarget OldP2, robtarget OldP3, robtarget NewP1, "
-                      "robtarget NewP2, robtarget NewP3", "pose",
-         fsimple("_b_defdframe", ["oldp1", "oldp2", "oldp3", "newp1", "newp2", "newp3"], "pose"))
-    func("Distance", "pos Point1, pos Point2", "num", fsimple("_b_distance", ["point1", "point2"], "num"))
-    func("DotProd", "pos Vector1, pos Vector2", "num", fsimple("_b_dotprod", ["vector1", "vector2"], "num"))
-    func("CrossProd", "pos Vector1, pos Vector2", "pos",
-         fsimple("_b_crossprod", ["vector1", "vector2"], "pos"))
-    func("VectMagn", "pos Vector", "num", fsimple("_b_vectmagn", ["vector"], "num"))
+# ---------------------------------------------------------------- declarations
+def _function(name, params, returns, pyname, *names, errors=()):
+    """A pose function: computed at load time when its arguments are constants."""
+    builtin(name, "function", params, returns=returns, code=call(pyname, *names, fold=True), errors=errors)
+
+
+_ANGLE = ("ERR_ARGVALERR",)   # a rotation angle that is not a finite number, points on one line
+_function("PoseMult", "pose Pose1, pose Pose2", "pose", "_b_posemult", "pose1", "pose2")
+_function("PoseInv", "pose Pose", "pose", "_b_poseinv", "pose")
+_function("PoseVect", "pose Pose, pos Pos", "pos", "_b_posevect", "pose", "pos")
+_function("OrientZYX", "num ZAngle, num YAngle, num XAngle", "orient", "_b_orientzyx", "zangle", "yangle", "xangle",
+          errors=_ANGLE)
+_function("EulerZYX", "\\switch X | \\switch Y | \\switch Z, orient Rotation", "num", "_b_eulerzyx",
+          "x", "y", "z", "rotation", errors=_ANGLE)
+_function("NOrient", "orient Rotation", "orient", "_b_norient", "rotation", errors=_ANGLE)
+_function("RelTool", "robtarget Point, num Dx, num Dy, num Dz, \\num Rx, \\num Ry, \\num Rz", "robtarget",
+          "_b_reltool", "point", "dx", "dy", "dz", "rx", "ry", "rz", errors=_ANGLE)
+_function("DefFrame", "robtarget NewP1, robtarget NewP2, robtarget NewP3, \\num Origin", "pose", "_b_defframe",
+          "newp1", "newp2", "newp3", "origin", errors=_ANGLE)
+_function("DefDFrame", "robtarget OldP1, robtarget OldP2, robtarget OldP3, robtarget NewP1, robtarget NewP2, "
+          "robtarget NewP3", "pose", "_b_defdframe", "oldp1", "oldp2", "oldp3", "newp1", "newp2", "newp3",
+          errors=_ANGLE)
+_function("Distance", "pos Point1, pos Point2", "num", "_b_distance", "point1", "point2")
+_function("DotProd", "pos Vector1, pos Vector2", "num", "_b_dotprod", "vector1", "vector2")
+_function("CrossProd", "pos Vector1, pos Vector2", "pos", "_b_crossprod", "vector1", "vector2")
+_function("VectMagn", "pos Vector", "num", "_b_vectmagn", "vector")
+builtin("Offs", "function", "robtarget Point, num XOffset, num YOffset, num ZOffset", returns="robtarget",
+        code=call("_b_offs", "point", "xoffset", "yoffset", "zoffset"))
 
 
 def binary_op(op, ta, tb, a_code, b_code):

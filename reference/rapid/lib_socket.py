@@ -15,7 +15,8 @@ import time as time_
 
 from . import runtime as RT
 from .errors import run_error
-from .lib_common import _ARGS, add_consts, add_errors, add_types, byte_value, call_gen
+from .calls import call_all, values
+from .registry import builtin
 
 MAX_SOCKETS = 32          # sockets open at once in one run (a bound on file descriptors)
 RAWBYTES_MAX = 1024       # bytes a rawbytes holds (recalled from ABB's rawbytes page)
@@ -61,44 +62,14 @@ class RawBytes:
         return f"<rawbytes {len(self.data)}>"
 
 
-add_types(opaque={"socketdev": SocketDev, "rawbytes": RawBytes}, aliases={"socketstatus": "num", "byte": "num"})
 _STATUS = {"created": 1.0, "connected": 2.0, "bound": 3.0, "listening": 4.0, "closed": 5.0}
-add_consts({"SOCKET_CREATED": ("num", 1), "SOCKET_CONNECTED": ("num", 2), "SOCKET_BOUND": ("num", 3),
-            "SOCKET_LISTENING": ("num", 4), "SOCKET_CLOSED": ("num", 5), "WAIT_MAX": ("num", 8388608)})
-# inttypes of \IntX (a num alias): the size in bytes, negative for the signed types (recalled)
+# inttypes of \\IntX (a num alias): the size in bytes, negative for the signed types (recalled)
 _INTTYPES = {"USINT": 1, "UINT": 2, "UDINT": 4, "ULINT": 8, "SINT": -1, "INT": -2, "DINT": -4, "LINT": -8}
 _INT_FORMAT = {1: "B", 2: "H", 4: "I", 8: "Q", -1: "b", -2: "h", -4: "i", -8: "q"}   # struct codes
-add_types(aliases={"inttypes": "num"})
-add_consts({k: ("num", v) for k, v in _INTTYPES.items()})
-add_errors("ERR_SOCK_TIMEOUT", "ERR_SOCK_CLOSED", "ERR_SOCK_ADDR_INVALID", "ERR_SOCK_ADDR_INUSE",
+_ERRORS = ("ERR_SOCK_TIMEOUT", "ERR_SOCK_CLOSED", "ERR_SOCK_ADDR_INVALID", "ERR_SOCK_ADDR_INUSE",
            "ERR_SOCK_IS_BOUND", "ERR_SOCK_IS_CONN", "ERR_SOCK_NOT_BOUND", "ERR_SOCK_NOT_CONN",
            "ERR_SOCK_UNSPEC")
-
-
-def register(proc, func) -> None:
-    proc("SocketCreate", "VAR socketdev Socket", call_gen("_b_socketcreate"))
-    proc("SocketBind", "VAR socketdev Socket, string LocalAddress, num LocalPort", call_gen("_b_socketbind"))
-    proc("SocketListen", "VAR socketdev Socket", call_gen("_b_socketlisten"))
-    proc("SocketAccept", "VAR socketdev Socket, VAR socketdev ClientSocket, \\VAR string ClientAddress, "
-                         "\\num Time", call_gen("_b_socketaccept"))
-    proc("SocketConnect", "VAR socketdev Socket, string Address, num Port, \\num Time",
-         call_gen("_b_socketconnect"))
-    proc("SocketSend", "VAR socketdev Socket, \\string Str | \\rawbytes RawData | \\byte Data{*}, "
-                       "\\num NoOfBytes", call_gen("_b_socketsend"))
-    proc("SocketReceive", "VAR socketdev Socket, \\VAR string Str | \\VAR rawbytes RawData | "
-                          "\\VAR byte Data{*}, \\num ReadNoOfBytes, \\VAR num NoRecBytes, \\num Time",
-         call_gen("_b_socketreceive"))
-    proc("SocketClose", "VAR socketdev Socket", call_gen("_b_socketclose"))
-    func("SocketGetStatus", "VAR socketdev Socket", "num", call_gen("_b_socketgetstatus", "num"))
-    proc("ClearRawBytes", "VAR rawbytes RawData, \\num FromIndex", call_gen("_b_clearrawbytes"))
-    func("RawBytesLen", "VAR rawbytes RawData", "num", call_gen("_b_rawbyteslen", "num"))
-    fmt = "\\switch Hex1 | \\inttypes IntX | \\switch Float4 | \\switch ASCII"
-    proc("PackRawBytes", "any Value, VAR rawbytes RawData, \\switch Network, num StartIndex, " + fmt,
-         _pack_gen)
-    proc("UnpackRawBytes", "VAR rawbytes RawData, \\switch Network, num StartIndex, INOUT any Value, "
-                           + fmt.replace("switch ASCII", "num ASCII"), _unpack_gen)
-    proc("CopyRawBytes", "VAR rawbytes FromRawData, num FromIndex, VAR rawbytes ToRawData, num ToIndex, "
-                         "\\num NoOfBytes", call_gen("_b_copyrawbytes"))
+_RAW_ERRORS = ("ERR_ARGVALERR", "ERR_OUTOFBND", "ERR_INT_NOTVAL")
 
 
 def _value_type(c, e, t):
@@ -109,7 +80,7 @@ def _value_type(c, e, t):
 
 def _pack_gen(c, ctx, node, sig, bound):
     v = c.expr(ctx, bound[0].value)
-    a = _ARGS[0](c, ctx, sig, bound, skip={"value"})
+    a = values(c, ctx, sig, bound, skip={"value"})
     return [f"_b_packrawbytes({v.code}, {_value_type(c, bound[0].value, v.type)}, {a['rawdata']}, {a['network']}, "
             f"{a['startindex']}, {a['hex1']}, {a['intx']}, {a['float4']}, {a['ascii']})"]
 
@@ -120,9 +91,52 @@ def _unpack_gen(c, ctx, node, sig, bound):
     if lv.ref is None or lv.store is None:
         c.err(e, "UnpackRawBytes needs a num, dnum, byte or string variable")
     ctx.globals_assigned |= set(lv.globals_)
-    a = _ARGS[0](c, ctx, sig, bound, skip={"value"})
+    a = values(c, ctx, sig, bound, skip={"value"})
     return [f"_b_unpackrawbytes({a['rawdata']}, {a['network']}, {a['startindex']}, ({lv.ref}), "
             f"{_value_type(c, e, lv.type)}, {a['hex1']}, {a['intx']}, {a['float4']}, {a['ascii']})"]
+
+
+def _declare():
+    builtin("socketdev", "type", value=SocketDev)
+    builtin("rawbytes", "type", value=RawBytes)
+    for name in ("socketstatus", "byte", "inttypes"):
+        builtin(name, "type", value="num")
+    for state, number in _STATUS.items():
+        builtin(f"SOCKET_{state.upper()}", "data", value=("num", number))
+    builtin("WAIT_MAX", "data", value=("num", 8388608))
+    for name, size in _INTTYPES.items():
+        builtin(name, "data", value=("num", size))
+    for name in _ERRORS:
+        builtin(name, "errnum")
+    sock = "VAR socketdev Socket"
+    builtin("SocketCreate", "instruction", sock, code=call_all("_b_socketcreate"), errors=_ERRORS)
+    builtin("SocketBind", "instruction", sock + ", string LocalAddress, num LocalPort",
+            code=call_all("_b_socketbind"), errors=_ERRORS)
+    builtin("SocketListen", "instruction", sock, code=call_all("_b_socketlisten"), errors=_ERRORS)
+    builtin("SocketAccept", "instruction", sock + ", VAR socketdev ClientSocket, \\VAR string ClientAddress, "
+            "\\num Time", code=call_all("_b_socketaccept"), errors=_ERRORS)
+    builtin("SocketConnect", "instruction", sock + ", string Address, num Port, \\num Time",
+            code=call_all("_b_socketconnect"), errors=_ERRORS)
+    builtin("SocketSend", "instruction", sock + ", \\string Str | \\rawbytes RawData | \\byte Data{*}, "
+            "\\num NoOfBytes", code=call_all("_b_socketsend"), errors=_ERRORS + _RAW_ERRORS)
+    builtin("SocketReceive", "instruction", sock + ", \\VAR string Str | \\VAR rawbytes RawData | "
+            "\\VAR byte Data{*}, \\num ReadNoOfBytes, \\VAR num NoRecBytes, \\num Time",
+            code=call_all("_b_socketreceive"), errors=_ERRORS + _RAW_ERRORS)
+    builtin("SocketClose", "instruction", sock, code=call_all("_b_socketclose"))
+    builtin("SocketGetStatus", "function", sock, returns="num", code=call_all("_b_socketgetstatus"))
+    builtin("ClearRawBytes", "instruction", "VAR rawbytes RawData, \\num FromIndex", code=call_all("_b_clearrawbytes"),
+            errors=_RAW_ERRORS)
+    builtin("RawBytesLen", "function", "VAR rawbytes RawData", returns="num", code=call_all("_b_rawbyteslen"))
+    fmt = "\\switch Hex1 | \\inttypes IntX | \\switch Float4 | \\switch ASCII"
+    builtin("PackRawBytes", "instruction", "any Value, VAR rawbytes RawData, \\switch Network, num StartIndex, "
+            + fmt, code=_pack_gen, errors=_RAW_ERRORS)
+    builtin("UnpackRawBytes", "instruction", "VAR rawbytes RawData, \\switch Network, num StartIndex, "
+            "INOUT any Value, " + fmt.replace("switch ASCII", "num ASCII"), code=_unpack_gen, errors=_RAW_ERRORS)
+    builtin("CopyRawBytes", "instruction", "VAR rawbytes FromRawData, num FromIndex, VAR rawbytes ToRawData, "
+            "num ToIndex, \\num NoOfBytes", code=call_all("_b_copyrawbytes"), errors=_RAW_ERRORS)
+
+
+_declare()
 
 
 def _set(ref, value):
@@ -287,7 +301,7 @@ class SocketMixin:
         elif raw is not RT.ABSENT:
             payload = bytes(raw.data)
         elif data is not RT.ABSENT:
-            payload = bytes(byte_value(v, f"Data{{{i + 1}}}") for i, v in enumerate(data))
+            payload = bytes(RT.byte_value(v, f"Data{{{i + 1}}}") for i, v in enumerate(data))
         else:
             raise run_error("ERR_ARGVALERR", "SocketSend needs \\Str, \\RawData or \\Data")
         if noofbytes is not RT.ABSENT:
@@ -404,9 +418,10 @@ class SocketMixin:
     def _b_packrawbytes(self, value, kind, raw: RawBytes, network, start, hex1, intx, float4, ascii_):
         fmt, size = self._layout(kind, network, hex1, intx, float4, ascii_)
         if fmt is None:
-            b = (value if kind == "string" else chr(byte_value(value, "PackRawBytes \\ASCII value"))).encode("latin-1")
+            text = value if kind == "string" else chr(RT.byte_value(value, "PackRawBytes \\ASCII value"))
+            b = text.encode("latin-1")
         elif fmt == "B":
-            b = bytes([byte_value(value, "PackRawBytes \\Hex1 value")])
+            b = bytes([RT.byte_value(value, "PackRawBytes \\Hex1 value")])
         elif fmt[-1] == "f":
             b = struct.pack(fmt, value)
         else:
@@ -415,7 +430,8 @@ class SocketMixin:
             try:
                 b = struct.pack(fmt, int(value))
             except struct.error:
-                raise run_error("ERR_ARGVALERR", f"PackRawBytes value {value:g} does not fit in {size} byte(s)") from None
+                raise run_error("ERR_ARGVALERR",
+                                f"PackRawBytes value {value:g} does not fit in {size} byte(s)") from None
         i = self._index(start, len(raw.data), len(b))
         raw.data[i:i + len(b)] = b
 

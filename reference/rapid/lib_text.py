@@ -1,9 +1,8 @@
-"""String functions of RAPID (issue 13): StrFind, StrMatch, StrMemb, StrOrder, StrMap, StrToVal and
+"""Text: NumToStr, ValToStr, StrLen, StrPart, StrFind, StrMatch, StrMemb, StrOrder, StrMap, StrToVal and
 the predefined strings STR_DIGIT, STR_UPPER, STR_LOWER, STR_WHITE (DESIGN.md, "Library").
 
 Positions are 1-based; a search that finds nothing returns StrLen(Str) + 1 (ABB's StrFind and
-StrMatch pages). ``register`` adds the signatures to the compiler's built-in table; ``NS`` holds the
-run-time functions the generated code calls.
+StrMatch pages). ``NS`` holds the run-time functions the generated code calls.
 """
 from __future__ import annotations
 
@@ -11,7 +10,10 @@ import re
 
 from . import runtime as RT
 from .errors import run_error
-from .rtypes import ATOMIC, PREDEFINED_CONST, RECORDS, ArrT, canon
+from .calls import call, values
+from .registry import builtin
+from .rtypes import ATOMIC, OPAQUE, RECORDS, SIGNALS, ArrT, canon
+from .symbols import CE
 
 # ABB's predefined string data (as recalled from the RAPID reference, "Predefined data" of the
 # string functions): the ISO 8859-1 letters are included; STR_WHITE is the blank character.
@@ -214,34 +216,59 @@ NS = {"_b_strfind": b_strfind, "_b_strmatch": b_strmatch, "_b_strmemb": b_strmem
       "_b_strtoval_agg": b_strtoval_agg}
 
 
-def register(B, func, fsimple, RSig, PSpec, CE):
-    """Add the string functions to the built-in table B (compiler._builtins)."""
-    PREDEFINED_CONST.update({k: ("string", v) for k, v in STR_CONSTS.items()})
-    func("StrFind", "string Str, num ChPos, string Set, \\switch NotInSet", "num",
-         fsimple("_b_strfind", ["str", "chpos", "set", "notinset"], "num"))
-    func("StrMatch", "string Str, num ChPos, string Pattern", "num",
-         fsimple("_b_strmatch", ["str", "chpos", "pattern"], "num"))
-    func("StrMemb", "string Str, num ChPos, string Set", "bool",
-         fsimple("_b_strmemb", ["str", "chpos", "set"], "bool"))
-    func("StrOrder", "string Str1, string Str2, string Order", "bool",
-         fsimple("_b_strorder", ["str1", "str2", "order"], "bool"))
-    func("StrMap", "string Str, string FromMap, string ToMap", "string",
-         fsimple("_b_strmap", ["str", "frommap", "tomap"], "string"))
+def _numtostr(c, ctx, node, sig, bound):
+    a = values(c, ctx, sig, bound)
+    d = c.coerce(ctx, bound[1].value, "num")
+    if bound[2] is None and d.isconst and d.const == int(d.const) and 0 <= d.const <= 12:
+        ce = CE(f"_b_nts{int(d.const)}({a['val']})", "string")
+    else:
+        ce = CE(f"_b_numtostr({a['val']}, {a['dec']}, {a['exp']})", "string")
+    return c._fold(ce) if c._is_const_expr(ctx, bound[0].value) and d.isconst else ce
 
-    def strtoval(c, ctx, node, sig, bound):
-        s = c.coerce(ctx, bound[0].value, "string").code
-        lv = c.lvalue(ctx, bound[1].value, for_ref=True)
-        t = lv.type
-        base = t.base if isinstance(t, ArrT) else t
-        if not (base in ATOMIC or base in RECORDS):
-            c.err(bound[1].value, f"StrToVal cannot read a {t} value")
-        ctx.globals_assigned |= set(lv.globals_)
-        if lv.store is not None:
-            return CE(f"_b_strtoval({s}, {t!r}, {lv.ref})", "bool")
-        return CE(f"_b_strtoval_agg({s}, {_type_code(t)}, {lv.ref})", "bool")
 
-    B["strtoval"] = RSig("StrToVal", "FUNC", [PSpec("Str", "string"), PSpec("Val", "any", "INOUT")],
-                         "bool", builtin=strtoval)
+def _valtostr(c, ctx, node, sig, bound):
+    ce = c.expr(ctx, bound[0].value)
+    if ce.type in OPAQUE or ce.type in SIGNALS:
+        c.err(bound[0].value, f"ValToStr of a {ce.type} value")
+    if ce.type == "dnum":
+        return CE(f"_strchk(_fmt_dnum({ce.code}))", "string")
+    return CE(f"_b_valtostr({ce.code})", "string")
+
+
+def _strtoval(c, ctx, node, sig, bound):
+    s = c.coerce(ctx, bound[0].value, "string").code
+    lv = c.lvalue(ctx, bound[1].value, for_ref=True)
+    t = lv.type
+    base = t.base if isinstance(t, ArrT) else t
+    if not (base in ATOMIC or base in RECORDS):
+        c.err(bound[1].value, f"StrToVal cannot read a {t} value")
+    ctx.globals_assigned |= set(lv.globals_)
+    if lv.store is not None:
+        return CE(f"_b_strtoval({s}, {t!r}, {lv.ref})", "bool")
+    return CE(f"_b_strtoval_agg({s}, {_type_code(t)}, {lv.ref})", "bool")
+
+
+# ---------------------------------------------------------------- declarations
+for _name, _text in STR_CONSTS.items():
+    builtin(_name.upper(), "data", value=("string", _text))
+builtin("NumToStr", "function", "num Val, num Dec, \\switch Exp", returns="string", code=_numtostr,
+        errors=("ERR_ARGVALERR", "ERR_INT_NOTVAL"))
+builtin("ValToStr", "function", "any Val", returns="string", code=_valtostr, errors=("ERR_STRTOOLNG",))
+builtin("StrLen", "function", "string Str", returns="num", code=call("_b_strlen", "str", fold=True))
+builtin("StrPart", "function", "string Str, num ChPos, num Len", returns="string",
+        code=call("_b_strpart", "str", "chpos", "len", fold=True), errors=("ERR_OUTOFBND", "ERR_INT_NOTVAL"))
+_POSITION_ERRORS = ("ERR_ARGVALERR", "ERR_INT_NOTVAL")
+builtin("StrFind", "function", "string Str, num ChPos, string Set, \\switch NotInSet", returns="num",
+        code=call("_b_strfind", "str", "chpos", "set", "notinset", fold=True), errors=_POSITION_ERRORS)
+builtin("StrMatch", "function", "string Str, num ChPos, string Pattern", returns="num",
+        code=call("_b_strmatch", "str", "chpos", "pattern", fold=True), errors=_POSITION_ERRORS)
+builtin("StrMemb", "function", "string Str, num ChPos, string Set", returns="bool",
+        code=call("_b_strmemb", "str", "chpos", "set", fold=True), errors=_POSITION_ERRORS)
+builtin("StrOrder", "function", "string Str1, string Str2, string Order", returns="bool",
+        code=call("_b_strorder", "str1", "str2", "order", fold=True))
+builtin("StrMap", "function", "string Str, string FromMap, string ToMap", returns="string",
+        code=call("_b_strmap", "str", "frommap", "tomap", fold=True))
+builtin("StrToVal", "function", "string Str, INOUT any Val", returns="bool", code=_strtoval)
 
 
 def _type_code(t) -> str:

@@ -11,6 +11,7 @@ promotion rules with Python floats differ between numpy 1.x and 2.x).
 from __future__ import annotations
 
 import math
+import re
 import struct
 from decimal import ROUND_DOWN, ROUND_HALF_UP, Context, Decimal
 
@@ -454,6 +455,46 @@ def b_dim(a, d):
     if k < 1:
         raise run_error("ERR_ARGVALERR", f"array has no dimension {k}")
     return float(len(x))
+
+
+_NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+
+
+def parse_num(text: str, dnum: bool = False):
+    """The value of a number written as a RAPID literal (spaces around it allowed), rounded to
+    float32 unless dnum; None if the text is not a number or the value is out of range."""
+    s = text.strip()
+    if not _NUMBER.match(s):
+        return None
+    v = float(s)
+    if not dnum:
+        try:
+            v = f32(v)
+        except OverflowError:
+            return None
+    return v if math.isfinite(v) else None
+
+
+def byte_value(v: float, what: str) -> int:
+    """A byte 0..255 given as a num; ERR_ARGVALERR for anything else."""
+    if not 0 <= v <= 255 or v != int(v):   # NaN and inf fail the range test
+        raise run_error("ERR_ARGVALERR", f"{what} = {v:g} is not a byte 0..255")
+    return int(v)
+
+
+def fmt_optional(num, bool_, pos, orient, dnum) -> str:
+    """The text of TPWrite's / Write's optional value (\\Num, \\Bool, \\Pos, \\Orient, \\Dnum)."""
+    if num is not ABSENT:
+        return fmt_num(num)
+    if bool_ is not ABSENT:
+        return "TRUE" if bool_ else "FALSE"
+    if pos is not ABSENT:
+        return fmt_value(pos)
+    if orient is not ABSENT:
+        return fmt_value(orient)
+    if dnum is not ABSENT:
+        return fmt_dnum(dnum)
+    return ""
 
 
 def rerr(n):

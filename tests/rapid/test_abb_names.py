@@ -1,56 +1,59 @@
-"""ABB's predefined names (abb_names.py) against the interpreter's own tables (issue 13).
+"""ABB's predefined names (abb_names.py) against the registry of built-ins.
 
-The list says per name whether the interpreter implements it; these tests keep the two in step:
-every name the interpreter defines is ABB's (or a listed extension), every name marked
-implemented is defined, and an ABB name that is not implemented is refused by name.
+abb_names marks nothing by hand: what is implemented is what the registry holds. These tests keep
+the two in step: every name the interpreter defines is ABB's (or a listed extension), every
+errnum a library raises is declared, and an ABB name that is not implemented is refused by name.
 """
 from __future__ import annotations
 
+import pathlib
+import re
+
 import pytest
 
-from fswgen.reference.rapid import UnsupportedConstruct, abb_names, load_program
-from fswgen.reference.rapid.compiler import _builtins
-from fswgen.reference.rapid.errors import ERR_NAMES, ERRNUM
-from fswgen.reference.rapid.rtypes import (ALIASES, ATOMIC, OPAQUE, PREDEFINED, PREDEFINED_CONST,
-                                           RECORDS, SIGNALS)
+from fswgen.reference.rapid import UnsupportedConstruct, abb_names, library, load_program, registry
+from fswgen.reference.rapid.errors import ERRNUM
 
 
-def _implemented(table) -> set:
-    return {k for k, (_, impl) in table.items() if impl}
-
-
-def _check(defined: set, table: dict, kind: str) -> None:
+@pytest.mark.parametrize("kind", sorted(abb_names.ALL))
+def test_every_implemented_name_is_abb_s_or_a_listed_extension(kind):
     extensions = abb_names.EXTENSIONS.get(kind, set())
-    not_abb = sorted(n for n in defined - set(table) if n not in extensions)
+    not_abb = sorted(registry.implemented(kind) - set(abb_names.ALL[kind]) - extensions)
     assert not not_abb, f"{kind}s the interpreter defines that are not in abb_names (nor EXTENSIONS): {not_abb}"
-    unmarked = sorted(table[n][0] for n in defined & set(table) if not table[n][1])
-    assert not unmarked, f"implemented {kind}s not marked * in abb_names: {unmarked}"
-    absent = sorted(table[n][0] for n in _implemented(table) - defined)
-    assert not absent, f"{kind}s marked * in abb_names that the interpreter does not define: {absent}"
 
 
-def test_instructions_and_functions_match_the_builtins():
-    builtins = _builtins()
-    _check({k for k, s in builtins.items() if s.kind == "PROC"}, abb_names.INSTRUCTIONS, "instruction")
-    _check({k for k, s in builtins.items() if s.kind == "FUNC"}, abb_names.FUNCTIONS, "function")
+def test_the_registry_holds_what_programs_use():
+    # a few names of each kind that the generated modules and the corpus rely on
+    for kind, names in {"instruction": {"movel", "tpwrite", "open", "corrwrite", "itimer"},
+                        "function": {"numtostr", "ainput", "strtoval", "crobt"},
+                        "type": {"iodev", "socketdev", "robtarget", "num"},
+                        "data": {"tool0", "eof_num", "str_digit", "btnok"},
+                        "errnum": {"err_fileopen", "err_whlsearch", "err_sock_timeout"}}.items():
+        assert names <= registry.implemented(kind), (kind, names - registry.implemented(kind))
 
 
-def test_data_types_match_rtypes():
-    defined = set(ATOMIC) | set(ALIASES) | set(OPAQUE) | set(SIGNALS) | set(RECORDS) | {"switch"}
-    _check(defined, abb_names.DATA_TYPES, "type")
+def test_every_errnum_a_library_raises_is_declared():
+    raised = registry.implemented("errnum")
+    for lib in library.LIBRARIES:
+        text = pathlib.Path(lib.__file__).read_text()
+        names = {n.lower() for n in re.findall(r'run_error\("(ERR_\w+)"', text)}
+        assert names <= raised, f"{lib.__name__} raises undeclared errnums: {sorted(names - raised)}"
 
 
-def test_predefined_data_match_rtypes():
-    defined = set(PREDEFINED) | set(PREDEFINED_CONST) | {"errno", "intno"}
-    _check(defined, abb_names.DATA, "data")
-
-
-def test_errnums_raised_are_marked_and_every_abb_errnum_is_a_constant():
-    _builtins()   # the library modules add the errnums they raise
-    _check({n.lower() for n in ERR_NAMES}, abb_names.ERRNUMS, "errnum")
-    for name, _ in abb_names.ERRNUMS.values():
+def test_every_abb_errnum_is_a_constant_with_its_own_number():
+    for name in abb_names.ERRNUMS.values():
         assert name.upper() in ERRNUM
     assert len(set(ERRNUM.values())) == len(ERRNUM), "every errnum is a different number"
+
+
+def test_a_builtin_is_declared_once_and_of_one_kind():
+    with pytest.raises(ValueError, match="declared twice"):
+        registry.builtin("MoveL", "instruction", code=lambda *a: ["pass"])
+    with pytest.raises(ValueError, match="kind must be one of"):
+        registry.builtin("Frob", "procedure")
+    routines = registry.routines()
+    assert routines["movel"].kind == "PROC" and routines["numtostr"].kind == "FUNC"
+    assert not set(registry.declared("instruction")) & set(registry.declared("function"))
 
 
 def test_names_are_unique_across_kinds():
@@ -68,6 +71,7 @@ def test_names_are_unique_across_kinds():
     ("EOffsSet eax_a;", "EOffsSet"),
     ("TPWrite \"\" \\Num:=RobOS();", "RobOS"),
     ("MoveL Offs(CRobT(), 0, 0, 1), vrot10, fine, tool0;", "vrot10"),
+    ("ExitCycle;", "ExitCycle"),
 ])
 def test_an_abb_name_not_implemented_is_reported_by_name(body, name):
     src = f"MODULE M\n  VAR intnum ir;\n  VAR num count := 0;\n  PROC main()\n    {body}\n  ENDPROC\nENDMODULE\n"

@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fswgen.reference.rapid import Hooks, RapidRuntimeError
-from fswgen.reference.rapid import lib_controller as LC
+from fswgen.reference.rapid import lib_motion as LC
 from fswgen.reference.rapid import lib_pose as P
 from fswgen.reference.rapid.runtime import f32
 
@@ -85,8 +85,8 @@ def test_calcjointt_inverts_calcrobt(xyz, a4, a5, a6):
     wobj = [False, True, "", [[500.0, 0.0, 200.0], [f32(c) for c in P.q_zyx(90, 0, 0)]],
             [[0.0, 10.0, 0.0], [1.0, 0.0, 0.0, 0.0]]]
     jt = [xyz + [a4, a5, a6], [9e9] * 6]
-    r = LC.LibControllerMixin._b_calcrobt(jt, tool, wobj)
-    back = LC.LibControllerMixin._b_calcjointt(r, tool, wobj)[0]
+    r = LC.MotionMixin._b_calcrobt(jt, tool, wobj)
+    back = LC.MotionMixin._b_calcjointt(r, tool, wobj)[0]
     assert back[:3] == pytest.approx(xyz, abs=0.05)
     assert back[3:] == pytest.approx([a4, a5, a6], abs=0.01)
 
@@ -350,8 +350,8 @@ def test_circle_and_joint_functions_give_only_rapid_errors(v):
     except RapidRunError:
         pass
     tool = [True, [v[0:3], [1.0, 0.0, 0.0, 0.0]], None]
-    for call in (lambda: LC.LibControllerMixin._b_calcrobt([v[0:6], [9e9] * 6], tool, LC.RT.ABSENT),
-                 lambda: LC.LibControllerMixin._b_calcjointt([v[0:3], v[3:7], [0.0] * 4, [9e9] * 6], tool,
+    for call in (lambda: LC.MotionMixin._b_calcrobt([v[0:6], [9e9] * 6], tool, LC.RT.ABSENT),
+                 lambda: LC.MotionMixin._b_calcjointt([v[0:3], v[3:7], [0.0] * 4, [9e9] * 6], tool,
                                                              LC.RT.ABSENT)):
         try:
             call()

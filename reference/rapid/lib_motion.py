@@ -1,0 +1,459 @@
+"""Motion: MoveL, MoveJ, MoveC, MoveAbsJ, SearchL; StopMove, StartMove, ClearPath; path correction
+(CorrCon, CorrWrite, CorrDiscon, CorrClear, CorrRead); where the robot is (CRobT, CPos, CJointT,
+CalcRobT, CalcJointT). DESIGN.md, "Motion" and "Library".
+
+Every zone acts as fine: a motion instruction returns when the motion is done, |target - start| /
+v_tcp seconds later (``\\V`` replaces v_tcp, ``\\T`` gives the time). The joints are a kinematic
+stand-in, not a robot: joints 1-3 are the x, y, z of the tool0 point (the flange) in world
+coordinates in mm, joints 4-6 the flange orientation as EulerZYX angles in degrees (4: about Z,
+5: about the new Y, 6: about the new X). The TCP is flange * tframe.
+"""
+from __future__ import annotations
+
+import math
+
+from . import lib_pose as P
+from . import runtime as RT
+from .calls import call, no_effect, values
+from .errors import StopProgram, run_error
+from .registry import builtin
+
+_f = RT.f32
+_IDENT = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]]
+
+
+class CorrDescr:
+    """A path correction descriptor (corrdescr): connected or not, and its offset (mm)."""
+    __slots__ = ("connected", "offset")
+
+    def __init__(self):
+        self.connected = False
+        self.offset = [0.0, 0.0, 0.0]
+
+
+def apply_pose(pose, p):
+    """pose = [[x,y,z],[q1,q2,q3,q4]] (q1 scalar part) applied to point p."""
+    (tx, ty, tz), (w, x, y, z) = pose
+    px, py, pz = p
+    # v' = q v q*, expanded
+    ix = w * px + y * pz - z * py
+    iy = w * py + z * px - x * pz
+    iz = w * pz + x * py - y * px
+    iw = -x * px - y * py - z * pz
+    rx = ix * w + iw * -x + iy * -z - iz * -y
+    ry = iy * w + iw * -y + iz * -x - ix * -z
+    rz = iz * w + iw * -z + ix * -y - iy * -x
+    return [rx + tx, ry + ty, rz + tz]
+
+
+def wobj_pose(wobj):
+    """World pose of a work object (uframe * oframe); wobj0 when absent."""
+    if wobj is RT.ABSENT:
+        return _IDENT
+    return P.pmul(wobj[3], wobj[4])
+
+
+def tool_pose(tool):
+    return _IDENT if tool is RT.ABSENT else tool[1]
+
+
+def forward(joints):
+    """Flange pose (world) of the stand-in's joints [j1..j6]."""
+    return [[joints[0], joints[1], joints[2]], P.q_zyx(joints[3], joints[4], joints[5])]
+
+
+def inverse(flange):
+    z, y, x = P.euler_zyx(flange[1])
+    return [flange[0][0], flange[0][1], flange[0][2], z, y, x]
+
+
+def circle(a, b, c):
+    """(center, e1, e2, radius, angle) of the circle from a through b to c; e1 points from the
+    center to a, e2 is the in-plane direction of travel at a, angle (rad) from a to c."""
+    ab, ac = P.sub(b, a), P.sub(c, a)
+    n = P.cross(ab, ac)
+    nn = P.dot(n, n)
+    if not nn > 1e-12 * max(P.dot(ab, ab) * P.dot(ac, ac), 1e-300):
+        raise run_error("ERR_ARGVALERR", "MoveC: the start, circle and end points are on one line")
+    # center = a + (|ab|^2 (ac x n) + |ac|^2 (n x ab)) / (2 |n|^2)
+    t1 = P.cross(ac, n)
+    t2 = P.cross(n, ab)
+    kab, kac = P.dot(ab, ab), P.dot(ac, ac)
+    center = [a[k] + (kab * t1[k] + kac * t2[k]) / (2 * nn) for k in range(3)]
+    d = P.sub(a, center)
+    r = math.sqrt(P.dot(d, d))
+    e1 = [x / r for x in d]
+    nu = [x / math.sqrt(nn) for x in n]
+    e2 = P.cross(nu, e1)       # a -> b -> c turns positively about n
+    dc = P.sub(c, center)
+    phi_end = math.atan2(P.dot(dc, e2), P.dot(dc, e1)) % (2 * math.pi)
+    return center, e1, e2, r, phi_end
+
+
+def _searchl(c, ctx, node, sig, bound):
+    names = [p.name.lower() for p in sig.params]
+    i = names.index("searchpoint")
+    a = values(c, ctx, sig, bound, skip=("searchpoint",))
+    lv = c.lvalue(ctx, bound[i].value)
+    if lv.type != "robtarget":
+        c.err(bound[i].value, f"SearchPoint must be a robtarget variable, not {lv.type}")
+    ctx.globals_assigned |= set(lv.globals_)
+    order = ["stop", "pstop", "sstop", "sup", "signal", "flanks", "posflank", "negflank",
+             "highlevel", "lowlevel", "searchpoint", "topoint", "speed", "tool", "wobj", "corr",
+             "v", "t"]
+    a["searchpoint"] = lv.ref
+    return [f"_b_searchl({', '.join(a[k] for k in order)})"]
+
+
+
+# ---------------------------------------------------------------- declarations
+_MOVE = ("robtarget ToPoint, speeddata Speed, zonedata Zone, tooldata Tool, \\wobjdata WObj, "
+         "\\switch Corr, \\num V, \\num T, \\switch Conc")
+_MOVE_ARGS = ("topoint", "speed", "zone", "tool", "wobj", "corr", "v", "t")
+builtin("MoveL", "instruction", _MOVE, code=call("_b_movel", *_MOVE_ARGS), errors=("ERR_ARGVALERR",))
+builtin("MoveJ", "instruction", _MOVE, code=call("_b_movej", *_MOVE_ARGS), errors=("ERR_ARGVALERR",))
+builtin("MoveC", "instruction", "robtarget CirPoint, robtarget ToPoint, speeddata Speed, zonedata Zone, "
+        "tooldata Tool, \\wobjdata WObj, \\switch Corr, \\num V, \\num T, \\switch Conc",
+        code=call("_b_movec", "cirpoint", "topoint", "speed", "tool", "wobj", "corr", "v", "t"),
+        errors=("ERR_ARGVALERR",))
+builtin("MoveAbsJ", "instruction", "jointtarget ToJointPos, speeddata Speed, zonedata Zone, tooldata Tool, "
+        "\\wobjdata WObj, \\num V, \\num T, \\switch NoEOffs, \\switch Conc",
+        code=call("_b_kin_moveabsj", "tojointpos", "speed", "tool", "wobj", "t"), errors=("ERR_ARGVALERR",))
+builtin("SearchL", "instruction", "\\switch Stop | \\switch PStop | \\switch SStop | \\switch Sup, signaldi Signal, "
+        "\\switch Flanks | \\switch PosFlank | \\switch NegFlank | \\switch HighLevel | "
+        "\\switch LowLevel, INOUT robtarget SearchPoint, robtarget ToPoint, \\num ID, "
+        "speeddata Speed, \\num V | \\num T, tooldata Tool, \\wobjdata WObj, \\switch Corr",
+        code=_searchl, errors=("ERR_WHLSEARCH", "ERR_SIGSUPSEARCH", "ERR_ARGVALERR"))
+builtin("StopMove", "instruction", "\\switch Quick | \\switch AllMotionTasks", code=call("_b_stopmove"))
+builtin("StartMove", "instruction", "\\switch AllMotionTasks", code=call("_b_startmove"))
+builtin("ClearPath", "instruction", code=call("_b_clearpath"))
+# Speed and configuration settings: nothing modelled depends on them (every zone acts as fine,
+# no joint limits), so their arguments are checked and nothing runs.
+for _name, _params in (("AccSet", "num Acc, num Ramp"), ("VelSet", "num Override, num Max"),
+                       ("ConfL", "\\switch On | \\switch Off"), ("ConfJ", "\\switch On | \\switch Off"),
+                       ("SingArea", "\\switch Wrist | \\switch Arm | \\switch Off")):
+    builtin(_name, "instruction", _params, code=no_effect)
+
+builtin("corrdescr", "type", value=CorrDescr)
+builtin("CorrCon", "instruction", "VAR corrdescr Descr", code=call("_b_corrcon", "descr"))
+builtin("CorrWrite", "instruction", "VAR corrdescr Descr, pos Data", code=call("_b_corrwrite", "descr", "data"),
+        errors=("ERR_ARGVALERR",))
+builtin("CorrDiscon", "instruction", "VAR corrdescr Descr", code=call("_b_corrdiscon", "descr"))
+builtin("CorrClear", "instruction", code=call("_b_corrclear"))
+builtin("CorrRead", "function", returns="pos", code=call("_b_corrread"))
+
+builtin("CRobT", "function", "\\tooldata Tool, \\wobjdata WObj", returns="robtarget",
+        code=call("_b_kin_crobt", "tool", "wobj"))
+builtin("CPos", "function", "\\tooldata Tool, \\wobjdata WObj", returns="pos", code=call("_b_kin_cpos", "tool", "wobj"))
+builtin("CJointT", "function", "\\switch TaskRef | \\switch TaskName", returns="jointtarget", code=call("_b_cjointt"))
+builtin("CalcRobT", "function", "jointtarget Joint_Target, tooldata Tool, \\wobjdata WObj", returns="robtarget",
+        code=call("_b_calcrobt", "joint_target", "tool", "wobj"))
+builtin("CalcJointT", "function", "\\switch UseCurWObjPos, robtarget Rob_target, tooldata Tool, \\wobjdata WObj",
+        returns="jointtarget", code=call("_b_calcjointt", "rob_target", "tool", "wobj"), errors=("ERR_ARGVALERR",))
+
+
+class MotionMixin:
+    """The robot's path, its correction and the kinematic stand-in, in the VirtualController
+    (which calls _motion_reset from its reset)."""
+
+    def _motion_reset(self):
+        self.nominal = list(self.start_tcp)
+        self.rot = [1.0, 0.0, 0.0, 0.0]
+        self.motion = None          # (start, target, t0_us, t1_us)
+        self.path_cleared = False   # ClearPath during a motion ends that motion instruction
+        self.motion_changed = False  # a trap stopped, started or cleared the current motion
+        self.move_stopped = False    # StopMove until StartMove: the path does not advance
+        self.path_corr = False      # last/current motion uses \Corr
+        self.corrs: list[CorrDescr] = []
+        self.arc = None
+        self.kin_tframe = _IDENT       # the active tool's tframe (the last motion's tool)
+        self.kin_wobj = _IDENT         # the active work object's world pose
+        self.rot_world = [1.0, 0.0, 0.0, 0.0]   # TCP orientation in world
+
+    def _world(self, trans, wobj):
+        p = list(trans)
+        if wobj is not RT.ABSENT:
+            p = apply_pose(wobj[4], p)     # oframe (object frame in user frame)
+            p = apply_pose(wobj[3], p)     # uframe (user frame in world)
+        return p
+
+    def _move(self, tp, speed, wobj, corr, v, t, dist=None, arc=None, watch=None):
+        """arc: MoveC's circle ; watch(): SearchL's signal, sampled every
+        clock_resolution_s, True ends the motion where the tool is."""
+        target = self._world(tp[0], wobj)
+        start = self.tcp_nominal()
+        if dist is None:
+            dist = math.sqrt(sum((a - b) ** 2 for a, b in zip(target, start)))
+        if t is not RT.ABSENT:
+            dur = t
+        else:
+            vt = speed[0] if v is RT.ABSENT else v
+            if vt <= 0:
+                raise run_error("ERR_ARGVALERR", f"speed {vt:g} mm/s")
+            dur = dist / vt
+        dur_us = self._us(dur, "motion time")
+        self.path_corr = corr is not RT.ABSENT
+        if self.hooks.on_move is not None:
+            self.hooks.on_move({
+                "start_mm": list(start), "target_mm": list(target), "orient": list(tp[1]),
+                "v_mm_s": speed[0] if v is RT.ABSENT else v, "t_start_s": self.now / 1e6,
+                "t_end_s": (self.now + dur_us) / 1e6, "corr": self.path_corr,
+            })
+        if dur_us < 0:
+            raise run_error("ERR_ARGVALERR", "negative time")
+        self.motion = (start, target, self.now, self.now + dur_us)
+        self.arc = arc
+        self.path_cleared = False
+        try:
+            while True:
+                # A trap's StopMove / StartMove / ClearPath ends the wait early (motion_changed)
+                self.motion_changed = False
+                if self.move_stopped:   # stands still until a trap's StartMove (or the time limit)
+                    self._advance_to(self.halt_us + 1)
+                else:
+                    end = self.motion[3]
+                    if watch is not None:
+                        end = min(end, self.now + self.clock_res_us)
+                    self._advance_to(end)
+                    if watch is not None and not self.motion_changed and watch():
+                        target = self.tcp_nominal()
+                        break
+                    if not self.motion_changed:
+                        if end >= self.motion[3]:
+                            break
+                        continue
+                if self.path_cleared:
+                    # ClearPath in a trap (clearpath_mode "ends_motion"): the motion
+                    # instruction ends where the tool is now
+                    target = self.tcp_nominal()
+                    break
+        except StopProgram:
+            # stopped mid-motion: the tool stays where it is
+            self.nominal = self.tcp_nominal()
+            raise
+        finally:
+            self.motion = None
+            self.arc = None
+            self.path_cleared = False
+        self.nominal = target
+        self.rot = list(tp[1])
+
+    def _b_movel(self, tp, speed, zone, tool, wobj, corr, v, t):
+        self._move(tp, speed, wobj, corr, v, t)
+        self._kin_moved(tp, tool, wobj)
+
+    def _b_movej(self, tp, speed, zone, tool, wobj, corr, v, t):
+        self._move(tp, speed, wobj, corr, v, t)
+        self._kin_moved(tp, tool, wobj)
+
+    # StopMove / ClearPath / StartMove (DESIGN.md, "Motion"). StopMove: the robot stands (the
+    # clock runs, the path does not advance) until StartMove; both take no time. ClearPath
+    # (unverified, hence clearpath_mode): "ends_motion": the interrupted motion instruction ends
+    # where the tool stands and the program goes on with the next instruction; "resumes": the
+    # instruction keeps its target and the robot moves on toward it after StartMove.
+    def _b_stopmove(self):
+        if self.move_stopped:
+            return
+        self.move_stopped = True
+        m = self.motion
+        if m is not None:
+            # the rest of the path, from here, still takes what it had left
+            self.motion = (self.tcp_nominal_moving(), m[1], self.now, self.now + max(0, m[3] - self.now))
+            self.motion_changed = True
+
+    def _b_startmove(self):
+        if not self.move_stopped:
+            return
+        self.move_stopped = False
+        m = self.motion
+        if m is not None:
+            self.motion = (m[0], m[1], self.now, self.now + (m[3] - m[2]))
+            self.motion_changed = True
+
+    def _b_clearpath(self):
+        if self.motion is not None and self.clearpath_mode == "ends_motion":
+            self.path_cleared = True
+            self.motion_changed = True
+
+    def tcp_nominal(self) -> list:
+        """Programmed TCP position (mm, world) at the current simulated time."""
+        m = self.motion
+        if m is None:
+            return list(self.nominal)
+        if self.move_stopped:
+            return list(m[0])
+        return self.tcp_nominal_moving()
+
+    def tcp_nominal_moving(self) -> list:
+        """Where the current motion has the TCP now if it is not stopped."""
+        start, target, t0, t1 = self.motion
+        s = 1.0 if t1 <= t0 else (self.now - t0) / (t1 - t0)
+        if s > 1.0:   # a trap that waited past the motion's end: the tool is at the target
+            s = 1.0
+        if self.arc is not None:
+            return self._arc_point(start, s)
+        a0, a1, a2 = start
+        b0, b1, b2 = target
+        return [a0 + (b0 - a0) * s, a1 + (b1 - a1) * s, a2 + (b2 - a2) * s]
+
+    def tcp(self) -> list:
+        """TCP position including the path correction when the current/last motion used
+        \\Corr (for plant models called from hooks)."""
+        p = self.tcp_nominal()
+        if self.path_corr:
+            c = self.corr_total()
+            p = [p[0] + c[0], p[1] + c[1], p[2] + c[2]]
+        return p
+
+    def corr_total(self) -> list:
+        x = y = z = 0.0
+        for d in self.corrs:
+            o = d.offset
+            x, y, z = x + o[0], y + o[1], z + o[2]
+        return [x, y, z]
+
+    def _b_corrcon(self, d: CorrDescr):
+        if not d.connected:
+            d.connected = True
+            d.offset = [0.0, 0.0, 0.0]
+            self.corrs.append(d)
+
+    def _b_corrwrite(self, d: CorrDescr, pos):
+        self.io_count += 1
+        if not d.connected:
+            raise run_error("ERR_ARGVALERR", "CorrWrite to a descriptor that is not connected")
+        if self.corr_mode == "absolute":
+            d.offset = [pos[0], pos[1], pos[2]]
+        else:
+            d.offset = [RT.f32(a + b) for a, b in zip(d.offset, pos)]
+        if self.hooks.corr_write is not None:
+            self.hooks.corr_write(pos[0], pos[1], pos[2], self.now / 1e6)
+
+    def _b_corrdiscon(self, d: CorrDescr):
+        if d.connected:
+            d.connected = False
+            self.corrs.remove(d)
+
+    def _b_corrclear(self):
+        for d in self.corrs:
+            d.connected = False
+        self.corrs = []
+
+    def _b_corrread(self):
+        return [RT.f32(x) for x in self.corr_total()]
+
+    def _kin_moved(self, tp, tool, wobj):
+        self.kin_tframe = tool_pose(tool)
+        self.kin_wobj = wobj_pose(wobj)
+        self.rot_world = P.qmul(self.kin_wobj[1], tp[1])
+
+    def _tcp_world_pose(self):
+        return [self.tcp(), self.rot_world]
+
+    def _flange_world(self):
+        return P.pmul(self._tcp_world_pose(), P.pinv(self.kin_tframe))
+
+    # ---------------------------------------------------------------- joints and positions
+    def _robtarget(self, tcp_world, tool, wobj):
+        """robtarget of the TCP pose tcp_world for tool / wobj (absent: the active ones)."""
+        tf = self.kin_tframe if tool is RT.ABSENT else tool_pose(tool)
+        w = self.kin_wobj if wobj is RT.ABSENT else wobj_pose(wobj)
+        flange = P.pmul(tcp_world, P.pinv(self.kin_tframe))
+        p = P.pmul(P.pinv(w), P.pmul(flange, tf))
+        return [P.r3(p[0]), P.r4(p[1]), [0.0, 0.0, 0.0, 0.0], [9e9] * 6]
+
+    def _b_kin_crobt(self, tool, wobj):
+        return self._robtarget(self._tcp_world_pose(), tool, wobj)
+
+    def _b_kin_cpos(self, tool, wobj):
+        return self._robtarget(self._tcp_world_pose(), tool, wobj)[0]
+
+    def _b_cjointt(self):
+        return [[_f(j) for j in inverse(self._flange_world())], [9e9] * 6]
+
+    @staticmethod
+    def _b_calcrobt(jt, tool, wobj):
+        p = P.pmul(P.pinv(wobj_pose(wobj)), P.pmul(forward(jt[0]), tool_pose(tool)))
+        return [P.r3(p[0]), P.r4(p[1]), [0.0, 0.0, 0.0, 0.0], list(jt[1])]
+
+    @staticmethod
+    def _b_calcjointt(rt, tool, wobj):
+        n = math.sqrt(sum(c * c for c in rt[1]))
+        if not n > 0 or not math.isfinite(n):
+            raise run_error("ERR_ARGVALERR", "CalcJointT of a robtarget whose orientation is not a rotation")
+        pose = [rt[0], [c / n for c in rt[1]]]
+        flange = P.pmul(P.pmul(wobj_pose(wobj), pose), P.pinv(tool_pose(tool)))
+        return [[_f(j) for j in inverse(flange)], list(rt[3])]
+
+    def _b_kin_moveabsj(self, jt, speed, tool, wobj, t):
+        """MoveAbsJ: the robot goes to the joints' pose in \\T or moveabsj_time_s; the TCP moves on
+        a straight line (the stand-in's joints 1-3 are linear in the flange position)."""
+        tcp = P.pmul(forward(jt[0]), tool_pose(tool))
+        dur_s = self.moveabsj_us / 1e6 if t is RT.ABSENT else t
+        self._move([tcp[0], tcp[1]], speed, RT.ABSENT, RT.ABSENT, RT.ABSENT, dur_s)
+        self.kin_tframe = tool_pose(tool)
+        self.kin_wobj = wobj_pose(wobj)
+        self.rot_world = tcp[1]
+
+    # ---------------------------------------------------------------- MoveC
+    def _b_movec(self, cir, tp, speed, tool, wobj, corr, v, t):
+        """Circular arc from where the TCP is through CirPoint to ToPoint, at the TCP speed."""
+        a = self.tcp_nominal()
+        b = self._world(cir[0], wobj)
+        c = self._world(tp[0], wobj)
+        arc = circle(a, b, c)
+        self._move(tp, speed, wobj, corr, v, t, dist=arc[3] * arc[4], arc=arc)
+        self._kin_moved(tp, tool, wobj)
+
+    def _arc_point(self, start, s):
+        """Point of the current arc a fraction s of the way from start (a point of the arc) to its end."""
+        center, e1, e2, r, phi_end = self.arc
+        d = P.sub(start, center)
+        phi0 = math.atan2(P.dot(d, e2), P.dot(d, e1)) % (2 * math.pi)
+        if phi0 > phi_end:   # rounding just below 0 (2 pi) or just past the end
+            phi0 = 0.0 if phi0 > (phi_end + 2 * math.pi) / 2 else phi_end
+        phi = phi0 + (phi_end - phi0) * s
+        cs, sn = r * math.cos(phi), r * math.sin(phi)
+        return [center[k] + cs * e1[k] + sn * e2[k] for k in range(3)]
+
+    # ---------------------------------------------------------------- SearchL
+    def _b_searchl(self, stop, pstop, sstop, sup, key, flanks, posflank, negflank, highlevel,
+                   lowlevel, sp, tp, speed, tool, wobj, corr, v, t):
+        level = self._b_dinput(key)
+        if flanks is not RT.ABSENT:
+            hit = lambda old, new: old != new              # noqa: E731
+        elif negflank is not RT.ABSENT:
+            hit = lambda old, new: old == 1 and new == 0   # noqa: E731
+        elif highlevel is not RT.ABSENT:
+            hit = lambda old, new: new == 1                # noqa: E731
+        elif lowlevel is not RT.ABSENT:
+            hit = lambda old, new: new == 0                # noqa: E731
+        else:
+            if level == 1:
+                raise run_error("ERR_SIGSUPSEARCH", f"SearchL: signal {self.signals[key][0]} is already high"
+                                                    " at the start of the search")
+            hit = lambda old, new: old == 0 and new == 1   # noqa: E731
+        stops = any(x is not RT.ABSENT for x in (stop, pstop, sstop))
+        state = {"level": level, "hits": 0}
+
+        def watch():
+            new = self._b_dinput(key)
+            old, state["level"] = state["level"], new
+            if not hit(old, new):
+                return False
+            state["hits"] += 1
+            if state["hits"] == 1:
+                # the TCP where the signal was seen, in the search's work object, with the
+                # target's orientation (the straight-line model does not turn the tool)
+                w = wobj_pose(wobj)
+                here = P.pmul(P.pinv(w), [self.tcp(), P.qmul(w[1], tp[1])])
+                RT.setagg(sp, [P.r3(here[0]), list(tp[1]), list(tp[2]), list(tp[3])])
+            return stops
+
+        self._move(tp, speed, wobj, corr, v, t, watch=watch)
+        self._kin_moved(tp, tool, wobj)
+        if state["hits"] == 0:
+            raise run_error("ERR_WHLSEARCH", f"SearchL: no change of signal {self.signals[key][0]} during the search")
+        if sup is not RT.ABSENT and state["hits"] > 1:
+            raise run_error("ERR_WHLSEARCH", f"SearchL \\Sup: signal {self.signals[key][0]} changed"
+                                             f" {state['hits']} times")

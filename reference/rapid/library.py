@@ -1,0 +1,49 @@
+"""The libraries of built-ins, one module per topic; importing this module declares every one of
+them in the registry.
+
+  lib_motion   MoveL, MoveJ, MoveC, MoveAbsJ, SearchL, StopMove, path correction, CRobT, joints
+  lib_io       signals: Set/Reset/SetDO/SetAO/SetGO/PulseDO, AInput/DInput/..., the waits, ISignalDI
+  lib_files    Open, Close, Write, ReadStr/ReadNum/ReadBin/..., WriteBin, Rewind (devices.py: the folder)
+  lib_socket   sockets on the loopback interface, rawbytes
+  lib_pendant  TPWrite, TPErase, the dialogs answered from a script (TPReadFK, UIMsgBox, ...)
+  lib_text     NumToStr, ValToStr, StrLen, StrPart, StrFind, ..., StrToVal
+  lib_math     Abs, Sqrt, ..., Round, Min, Max, Incr, Decr, Add
+  lib_pose     pose math (PoseMult, RelTool, ...) and Offs
+  lib_system   interrupts, WaitTime, clocks, CTime/CDate, Stop, the event log, Present, Dim
+
+A module declares its names (``registry.builtin``) and, for what runs in the controller, a mixin
+of VirtualController with the ``_b_...`` methods the generated code calls; pure run-time functions
+go into ``RUNTIME_NS``.
+"""
+from __future__ import annotations
+
+from . import lib_files, lib_io, lib_math, lib_motion, lib_pendant, lib_pose, lib_socket, lib_system, lib_text
+
+LIBRARIES = (lib_motion, lib_io, lib_files, lib_socket, lib_pendant, lib_text, lib_math, lib_pose, lib_system)
+
+# Run-time functions of the generated code that are not controller methods.
+RUNTIME_NS = {**lib_text.NS, **lib_pose.NS}
+
+
+class LibraryMixin(lib_motion.MotionMixin, lib_io.SignalsMixin, lib_files.FilesMixin, lib_system.SystemMixin,
+                   lib_pendant.PendantMixin, lib_socket.SocketMixin):
+    """The run-time part of every library, a base class of VirtualController."""
+
+    def _library_init(self, pendant_answers, socket_max_wait_s: float):
+        self._pendant_init(pendant_answers)
+        self._socket_init(socket_max_wait_s)
+
+    def _library_reset(self):
+        """Every library's state at the start of a run."""
+        self._motion_reset()
+        self._signals_reset()
+        self._files_reset()
+        self._system_reset()
+        self._pendant_reset()
+        self._socket_reset()
+
+    def _library_close(self):
+        """What a run leaves open is closed at its end: files and sockets."""
+        self._close_all()
+        if hasattr(self, "_sockets"):
+            self._socket_close_all()
