@@ -1,4 +1,4 @@
-"""Text: NumToStr, ValToStr, StrLen, StrPart, StrFind, StrMatch, StrMemb, StrOrder, StrMap, StrToVal and
+"""Text: NumToStr, ValToStr, ByteToStr, StrLen, StrPart, StrFind, StrMatch, StrMemb, StrOrder, StrMap, StrToVal and
 the predefined strings STR_DIGIT, STR_UPPER, STR_LOWER, STR_WHITE (DESIGN.md, "Library").
 
 Positions are 1-based; a search that finds nothing returns StrLen(Str) + 1 (ABB's StrFind and
@@ -211,9 +211,26 @@ def b_strtoval_agg(s, t, obj):
     return True
 
 
+def b_bytetostr(v, hex_, okt, bin_, char):
+    """ByteToStr: the byte in decimal ("0".."255"), \\Hex ("00".."FF"), \\Okt ("000".."377"),
+    \\Bin ("00000000".."11111111") or \\Char (the character; one that cannot be written, a control
+    character, in RAPID's character code format, ``\\07`` for BEL). A value that is not a byte:
+    ERR_ARGVALERR (unverified: the manual does not say)."""
+    b = RT.byte_value(v, "ByteToStr BitData")
+    if hex_ is not RT.ABSENT:
+        return f"{b:02X}"
+    if okt is not RT.ABSENT:
+        return f"{b:03o}"
+    if bin_ is not RT.ABSENT:
+        return f"{b:08b}"
+    if char is not RT.ABSENT:
+        return chr(b) if 32 <= b < 127 or b >= 160 else f"\\{b:02X}"
+    return str(b)
+
+
 NS = {"_b_strfind": b_strfind, "_b_strmatch": b_strmatch, "_b_strmemb": b_strmemb,
       "_b_strorder": b_strorder, "_b_strmap": b_strmap, "_b_strtoval": b_strtoval,
-      "_b_strtoval_agg": b_strtoval_agg}
+      "_b_strtoval_agg": b_strtoval_agg, "_b_bytetostr": b_bytetostr}
 
 
 def _numtostr(c, ctx, node, sig, bound):
@@ -269,6 +286,9 @@ builtin("StrOrder", "function", "string Str1, string Str2, string Order", return
 builtin("StrMap", "function", "string Str, string FromMap, string ToMap", returns="string",
         code=call("_b_strmap", "str", "frommap", "tomap", fold=True))
 builtin("StrToVal", "function", "string Str, INOUT any Val", returns="bool", code=_strtoval)
+builtin("ByteToStr", "function", "byte BitData, \\switch Hex | \\switch Okt | \\switch Bin | \\switch Char",
+        returns="string", code=call("_b_bytetostr", "bitdata", "hex", "okt", "bin", "char", fold=True),
+        errors=("ERR_ARGVALERR",))
 
 
 def _type_code(t) -> str:

@@ -64,7 +64,7 @@ def test_names_are_unique_across_kinds():
             seen[key] = kind
 
 
-# One ABB name of each kind that no helper of issue 13 implements: refused by name, never "unknown".
+# One ABB name of each kind that is not implemented: refused by name, never "unknown".
 @pytest.mark.parametrize("body, name", [
     ("WaitSyncTask sync1, all_tasks;", "WaitSyncTask"),
     ("IPers count, ir;", "IPers"),
@@ -95,8 +95,8 @@ def test_a_name_abb_does_not_define_is_still_unknown(body, message):
         load_program(src, "m.mod")
 
 
-# Issue 13's table: every construct either loads (implemented, here or by another part of the
-# issue) or is refused naming it, never as an unknown name or a syntax error. (\A?B conditional
+# Constructs public RAPID programs use: every one either loads (implemented) or is refused
+# naming it, never as an unknown name or a syntax error. (\A?B conditional
 # arguments are another part's: not listed.)
 _DECLS = ("  VAR num n := 0;\n  VAR iodev f;\n  VAR intnum ir;\n  VAR string s := \"\";\n"
           "  VAR robtarget p;\n  VAR jointtarget jt;\n  VAR pose pz;\n  VAR pos v;\n  VAR orient o;\n"
@@ -135,7 +135,7 @@ TABLE = [
 
 
 @pytest.mark.parametrize("body, name", TABLE, ids=[n for _, n in TABLE])
-def test_issue_table_construct_loads_or_is_refused_by_name(body, name):
+def test_public_construct_loads_or_is_refused_by_name(body, name):
     src = f"MODULE M\n{_DECLS}  PROC p1()\n  ENDPROC\n  PROC main()\n    {body}\n  ENDPROC\nENDMODULE\n"
     try:
         load_program(src, "m.mod")

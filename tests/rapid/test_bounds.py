@@ -1,4 +1,4 @@
-"""The interpreter writes only where asked and works in bounded time and memory (issue 9).
+"""The interpreter writes only where asked and works in bounded time and memory.
 
 Files stay under the file device's folder, a run writes a bounded number of bytes, data, ITimer
 periods and nesting are bounded; every refusal is a RAPID error naming the line.

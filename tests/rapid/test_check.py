@@ -1,4 +1,4 @@
-"""`fswgen check` (issue 13): every load error of a task's modules, one line each; nothing runs."""
+"""`fswgen check`: every load error of a task's modules, one line each; nothing runs."""
 from __future__ import annotations
 
 import contextlib

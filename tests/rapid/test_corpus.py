@@ -1,4 +1,4 @@
-"""The corpus (issue 13): RAPID programs written for the tests, each exercising a documented construct.
+"""The corpus: RAPID programs written for the tests, each exercising a documented construct.
 
 Every ``corpus/NAME.mod`` (or a folder ``corpus/NAME/`` of modules of one task, loaded in name order)
 is run from ``main`` and its TPWrite lines are compared with ``NAME.out`` (no .out with ``error``). The expected lines are
@@ -130,5 +130,5 @@ def test_corpus_program(base, tmp_path):
 
 
 def test_corpus_size():
-    """Issue 13 asks for at least 40 programs."""
+    """At least 40 programs: one per documented construct the interpreter claims, and more."""
     assert len(_programs()) >= 40

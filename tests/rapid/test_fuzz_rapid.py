@@ -1,4 +1,4 @@
-"""Fuzzed RAPID: edits of valid modules give a syntax error, a RAPID error or a clean run (issue 6, item 2).
+"""Fuzzed RAPID: edits of valid modules give a syntax error, a RAPID error or a clean run.
 
 Hypothesis edits the generated Fig. 7 weld module, a step-test module and three small hand-written
 programs (arithmetic and strings, traps and files, error handlers): delete, duplicate or swap

@@ -1,4 +1,4 @@
-"""The generated weld module under each reading of the two unverified error/file semantics (issue 13).
+"""The generated weld module under each reading of the two unverified error/file semantics.
 
 - error_without_handler: an error in a routine without an ERROR handler stops the program (IRC5
   text, "stops") or goes to the caller's handler (S4C text, "propagates");

@@ -1,5 +1,5 @@
 """The virtual robot's joints (CJointT, CRobT, CalcRobT, CalcJointT, MoveAbsJ), MoveC, SearchL and
-the event log (ErrWrite, ErrLog, SkipWarn) of issue 13 (DESIGN.md, "Library")."""
+the event log (ErrWrite, ErrLog, SkipWarn) (DESIGN.md, "Library")."""
 from __future__ import annotations
 
 import math

@@ -1,4 +1,4 @@
-"""Pose and orientation math (issue 13), checked against scipy's Rotation (an independent
+"""Pose and orientation math, checked against scipy's Rotation (an independent
 implementation; scipy's quaternions are [x, y, z, w], ABB's orient is [q1..q4] = [w, x, y, z])
 and against hand calculations of the examples on ABB's pages."""
 from __future__ import annotations

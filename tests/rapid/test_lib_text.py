@@ -1,4 +1,4 @@
-"""String functions (issue 13), from the examples and rules of ABB's pages: positions are 1-based,
+"""String functions, from the examples and rules of ABB's pages: positions are 1-based,
 a search that finds nothing returns StrLen + 1, StrToVal returns FALSE and leaves the variable
 unchanged when the text is not a value of its type."""
 from __future__ import annotations
@@ -198,3 +198,49 @@ def test_string_functions_give_only_rapid_errors(s, chars, chpos, notin):
             assert 1 <= r <= len(s) + 1
     assert T.b_strorder(s, chars, "abc") in (True, False)
     assert len(T.b_strmap(s, chars, s)) == len(s)
+
+
+def test_bytetostr_every_byte_reads_back_in_its_format(rapid):
+    # The manual's result table: decimal 1-3 digits, \Hex 2 characters 0-9 A-F, \Okt 3 characters
+    # 0-7, \Bin 8 characters 0-1, \Char the character itself. Each string, read back in its base,
+    # is the byte again (Python's int() is the independent reader).
+    _, res = rapid("""
+        PROC main()
+          FOR b FROM 0 TO 255 DO
+            TPWrite ByteToStr(b) + " " + ByteToStr(b\\Hex) + " " + ByteToStr(b\\Okt) + " " + ByteToStr(b\\Bin);
+          ENDFOR
+        ENDPROC""")
+    assert len(res.tp_lines) == 256
+    for b, line in enumerate(res.tp_lines):
+        dec, hexa, okt, binary = line.split(" ")
+        assert (int(dec), int(hexa, 16), int(okt, 8), int(binary, 2)) == (b, b, b, b)
+        assert (len(hexa), len(okt), len(binary)) == (2, 3, 8) and hexa == hexa.upper()
+
+
+def test_bytetostr_char_of_a_control_character_is_its_character_code(rapid):
+    # \Char of a character that cannot be written (BEL, 7) is RAPID's character code format "\07"
+    _, res = rapid("""
+        PROC main()
+          TPWrite ByteToStr(7\\Char);
+          TPWrite ByteToStr(65\\Char);
+          TPWrite "" \\Num:=StrLen(ByteToStr(7\\Char));
+        ENDPROC""")
+    assert res.tp_lines == ["\\07", "A", "3"]
+
+
+def test_bytetostr_of_a_constant_is_computed_at_load(rapid):
+    # a constant argument: the string is part of the loaded program, so a CONST may be initialised with it
+    _, res = rapid("""
+        CONST string hex := ByteToStr(255\\Hex);
+        PROC main()
+          TPWrite hex;
+        ENDPROC""")
+    assert res.tp_lines == ["FF"]
+
+
+def test_bytetostr_takes_one_format_only(rapid):
+    with pytest.raises(RapidSemanticError, match="exclude each other"):
+        rapid("""
+        PROC main()
+          TPWrite ByteToStr(1\\Hex\\Bin);
+        ENDPROC""")

@@ -1,4 +1,4 @@
-"""Pendant dialogs from a script of answers, reading files, loopback sockets (issue 13, DESIGN.md
+"""Pendant dialogs from a script of answers, reading files, loopback sockets (DESIGN.md
 "Pendant dialogs, reading files, sockets"). Expected values follow ABB's instruction pages as
 recalled there (TPReadFK returns the key number 1-5, ReadStr "EOF" at the end of the file, ReadNum
 EOF_NUM, ReadBin EOF_BIN = -1, ERR_SOCK_TIMEOUT after \\Time ...)."""

@@ -90,7 +90,7 @@ def test_semantic_errors(rapid, body, msg):
 
 
 @pytest.mark.parametrize("body,msg", [
-    # GOTO and RECORD are supported since issue 13 (tests/rapid/test_records_goto.py)
+    # GOTO and RECORD are supported (tests/rapid/test_records_goto.py)
     ("ALIAS num mynum;\nPROC main()\nENDPROC", "t.mod:2:1: unsupported: ALIAS declarations are not supported"),
 ])
 def test_unsupported(rapid, body, msg):

@@ -1,4 +1,4 @@
-"""RECORD declarations, GOTO and labels, conditional arguments \\A?B (issue 13).
+"""RECORD declarations, GOTO and labels, conditional arguments \\A?B.
 
 Expected behaviour from ABB's texts as DESIGN.md lists them: a RECORD declares a new value data type
 whose components are data of value types (accessed as name.component, written as an aggregate [...]);

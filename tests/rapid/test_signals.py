@@ -1,4 +1,4 @@
-"""Signals as values and parameters, the I/O instructions and the waits on signals (issue 13).
+"""Signals as values and parameters, the I/O instructions and the waits on signals.
 
 Expected behaviour from ABB's RAPID instruction pages as recalled (DESIGN.md, "Signals", says which
 parts are recalled): a signal name in an expression is its value; WaitDI/WaitDO wait until the signal

@@ -3,7 +3,7 @@ whose module-level names are all LOCAL, and a user's main that calls their entry
 turn. The hooks on_call / on_return switch the simulated plant per weld routine; a stop from
 outside during the second weld runs its UNDO handler, which must leave nothing behind.
 
-The weld modules are hand-written in the shape issue 12 asks of the generated ones (an entry
+The weld modules are hand-written in the shape the generated ones take (an entry
 routine with an UNDO handler that deletes the interrupt, disconnects the correction and closes
 the log); the expected values are set by the hand-written plants (a constant force per weld).
 """

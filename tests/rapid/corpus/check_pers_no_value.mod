@@ -1,4 +1,4 @@
-! source: RAPID overview, data declarations: data declared without an initial value get the default of their type (num 0, bool FALSE, string empty, records component-wise); issue 13: RobotWare loads a PERS without a value (irc5)
+! source: RAPID overview, data declarations: data declared without an initial value get the default of their type (num 0, bool FALSE, string empty, records component-wise); RobotWare loads a PERS without a value (irc5)
 MODULE CheckPersNoValue
   PERS num count;
   PERS bool done;
