@@ -22,7 +22,6 @@ closed_loop; loading and compiling the module is reported separately).
 from __future__ import annotations
 
 import argparse
-import math
 import tomllib
 
 from _common import emit_json, machine, machine_lines, median, timed  # noqa: E402  (sets sys.path)

@@ -24,7 +24,8 @@ from .errors import (ERRNUM, RapidError, RapidRuntimeError, RapidSemanticError, 
                      UnsupportedConstruct)
 from .parser import parse_module
 
-__all__ = ["parse_module", "load_program", "load_program_files", "run_file", "VirtualController", "RunResult", "Hooks",
+__all__ = ["parse_module", "load_program", "load_program_files", "run_file", "compile_module", "compile_modules",
+           "VirtualController", "RunResult", "Hooks",
            "Program", "Module", "RapidError", "RapidSyntaxError", "RapidSemanticError",
            "UnsupportedConstruct", "RapidRuntimeError", "ERRNUM"]
 

@@ -75,13 +75,15 @@ def test_names_are_unique_across_kinds():
 ])
 def test_an_abb_name_not_implemented_is_reported_by_name(body, name):
     src = f"MODULE M\n  VAR intnum ir;\n  VAR num count := 0;\n  PROC main()\n    {body}\n  ENDPROC\nENDMODULE\n"
-    with pytest.raises(UnsupportedConstruct, match=rf"^m\.mod:5:\d+: unsupported: not supported by this interpreter: {name}$"):
+    with pytest.raises(UnsupportedConstruct,
+                       match=rf"^m\.mod:5:\d+: unsupported: not supported by this interpreter: {name}$"):
         load_program(src, "m.mod")
 
 
 def test_an_abb_type_not_implemented_is_reported_by_name():
     src = "MODULE M\n  VAR syncident sync1;\n  PROC main()\n  ENDPROC\nENDMODULE\n"
-    with pytest.raises(UnsupportedConstruct, match=r"^m\.mod:2:17: unsupported: not supported by this interpreter: syncident$"):
+    with pytest.raises(UnsupportedConstruct,
+                       match=r"^m\.mod:2:17: unsupported: not supported by this interpreter: syncident$"):
         load_program(src, "m.mod")
 
 

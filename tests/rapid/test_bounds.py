@@ -198,7 +198,8 @@ def test_module_data_bounded(decl, needle):
 
 
 def test_module_data_at_the_bound_runs():
-    src = f"MODULE D\n  VAR num a{{{MAX_MODULE_VALUES}}};\n  PROC main()\n    a{{{MAX_MODULE_VALUES}}} := 7;\n  ENDPROC\nENDMODULE\n"
+    src = (f"MODULE D\n  VAR num a{{{MAX_MODULE_VALUES}}};\n  PROC main()\n    a{{{MAX_MODULE_VALUES}}} := 7;\n"
+           "  ENDPROC\nENDMODULE\n")
     vc = VirtualController(load_program(src, "d.mod"))
     vc.run()
     assert len(vc.data("a")) == MAX_MODULE_VALUES and vc.data("a")[-1] == 7.0
@@ -311,7 +312,8 @@ def test_long_elseif_chain_in_a_routine_with_a_handler():
 def test_elseif_condition_skipped_by_trynext_skips_the_whole_if():
     body = ("    IF x = 0 THEN\n      y := 1;\n    ELSEIF 1 / x = 1 THEN\n      y := 2;\n"
             "    ELSE\n      y := 3;\n    ENDIF\n    y := y + 10;")
-    vc = VirtualController(load_program(module(body, handler=True, decls="VAR num x := 5;\n  VAR num y := 0;"), "n.mod"))
+    vc = VirtualController(load_program(module(body, handler=True, decls="VAR num x := 5;\n  VAR num y := 0;"),
+                                        "n.mod"))
     vc.run()
     assert vc.data("y") == 13     # 1/5 = 1 is false: ELSE
     vc = VirtualController(load_program(module(body.replace("x = 0", "x = 1"), handler=True,
@@ -374,7 +376,8 @@ def test_run_cut_off_by_the_time_limit_exits_1(tmp_path):
 
 
 def test_run_that_returns_still_says_main_returned(tmp_path):
-    (tmp_path / "ok.mod").write_text('MODULE M\n  PROC main()\n    WaitTime 2;\n    TPWrite "hi";\n  ENDPROC\nENDMODULE\n')
+    (tmp_path / "ok.mod").write_text('MODULE M\n  PROC main()\n    WaitTime 2;\n    TPWrite "hi";\n'
+                                     '  ENDPROC\nENDMODULE\n')
     r = fswgen_run("ok.mod", cwd=tmp_path)
     assert r.returncode == 0 and r.stdout == "hi\n"
     assert "fswgen: ok.mod: main returned at t = 2.000 s (end)" in r.stderr

@@ -36,7 +36,7 @@ def write(tmp_path: Path, name: str, text: str) -> Path:
 def test_every_shipped_module_checks_clean(module):
     rc, out, err = cli("check", module)
     assert (rc, out) == (0, ""), out
-    assert err == f"fswgen: check: 1 module(s) load as one program (target irc5)\n"
+    assert err == "fswgen: check: 1 module(s) load as one program (target irc5)\n"
 
 
 def test_clean_program_of_several_modules_and_a_system_module(tmp_path):
@@ -119,7 +119,8 @@ def test_target_checks(tmp_path):
 
 
 def test_signals_checked_only_when_declared(tmp_path):
-    a = write(tmp_path, "a.mod", "MODULE A\n  PROC main()\n    TPWrite \"f\" \\Num:=AInput(aiForce);\n  ENDPROC\nENDMODULE\n")
+    a = write(tmp_path, "a.mod", "MODULE A\n  PROC main()\n    TPWrite \"f\" \\Num:=AInput(aiForce);\n"
+                                 "  ENDPROC\nENDMODULE\n")
     assert cli("check", a)[0] == 0
     assert cli("check", a, "--signal", "aiForce=ai")[0] == 0
     rc, out, _ = cli("check", a, "--signal", "aiForce=di")
@@ -207,10 +208,12 @@ def test_fuzzed_multi_file_programs_never_give_a_traceback(case):
 
 def test_open_bin_combines_with_every_mode(tmp_path):
     """Open page: \\Bin combines with \\Read, \\Write and \\Append (only the three modes exclude each other)."""
-    body = "".join(f"    Open \"HOME:\" \\File:=\"d.bin\", f \\{m} \\Bin;\n    Close f;\n" for m in ("Read", "Write", "Append"))
+    body = "".join(f"    Open \"HOME:\" \\File:=\"d.bin\", f \\{m} \\Bin;\n    Close f;\n"
+                   for m in ("Read", "Write", "Append"))
     a = write(tmp_path, "a.mod", f"MODULE A\n  PROC main()\n    VAR iodev f;\n{body}  ENDPROC\nENDMODULE\n")
     assert cli("check", a)[:2] == (0, "")
-    b = write(tmp_path, "b.mod", "MODULE B\n  PROC main()\n    VAR iodev f;\n    Open \"HOME:\", f \\Read \\Write;\n  ENDPROC\nENDMODULE\n")
+    b = write(tmp_path, "b.mod", "MODULE B\n  PROC main()\n    VAR iodev f;\n"
+                                 "    Open \"HOME:\", f \\Read \\Write;\n  ENDPROC\nENDMODULE\n")
     rc, out, _ = cli("check", b)
     assert rc == 2 and "\\Write and \\Read exclude each other" in out
 

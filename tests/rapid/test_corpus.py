@@ -1,7 +1,8 @@
 """The corpus: RAPID programs written for the tests, each exercising a documented construct.
 
 Every ``corpus/NAME.mod`` (or a folder ``corpus/NAME/`` of modules of one task, loaded in name order)
-is run from ``main`` and its TPWrite lines are compared with ``NAME.out`` (no .out with ``error``). The expected lines are
+is run from ``main`` and its TPWrite lines are compared with ``NAME.out`` (no .out with ``error``).
+The expected lines are
 derived from the manual's text for the construct, named in the program's ``! source:`` line, never
 copied from a run. Directives are comment lines at the top of the first module, ``! key: value``:
 

@@ -22,7 +22,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from cli_run import fswgen
-from fswgen.reference.rapid import (Hooks, RapidRuntimeError, RapidSemanticError, RapidSyntaxError, UnsupportedConstruct,
+from fswgen.reference.rapid import (Hooks, RapidRuntimeError, RapidSemanticError, RapidSyntaxError,
                                     VirtualController, load_program)
 
 pytestmark = pytest.mark.slow  # fuzz tests: minutes; python -m pytest -m "not slow" leaves them out
@@ -302,10 +302,12 @@ def test_no_main_is_a_semantic_error_not_value_error():
 @pytest.mark.parametrize("literal", ["1E39", "3.5E38", "1E300"])
 def test_num_literal_beyond_float32_is_a_semantic_error(literal):
     """struct.pack raised OverflowError from the compiler."""
-    with pytest.raises(RapidSemanticError, match=rf"^m.mod:4:19: semantic error: number {literal} is out of the num range"):
+    with pytest.raises(RapidSemanticError,
+                       match=rf"^m.mod:4:19: semantic error: number {literal} is out of the num range"):
         load_program(_one(f"    s := NumToStr({literal}, 0);\n"), "m.mod")
     with pytest.raises(RapidSemanticError, match=r"out of the num range"):
-        load_program(f"MODULE M\n  CONST dnum q := {literal};\n  CONST num x := q;\n  PROC main()\n  ENDPROC\nENDMODULE\n", "m.mod")
+        load_program(f"MODULE M\n  CONST dnum q := {literal};\n  CONST num x := q;\n  PROC main()\n"
+                     "  ENDPROC\nENDMODULE\n", "m.mod")
 
 
 @pytest.mark.parametrize("expr,out", [

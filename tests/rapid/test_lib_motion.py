@@ -15,7 +15,8 @@ from fswgen.reference.rapid.runtime import f32
 
 EXT = "[9E9,9E9,9E9,9E9,9E9,9E9]"
 TOOL = "PERS tooldata tPen := [TRUE, [[0, 0, 100], [0.707107, 0, 0.707107, 0]], [1, [0, 0, 1], [1, 0, 0, 0], 0, 0, 0]];"
-WOBJ = "PERS wobjdata wTable := [FALSE, TRUE, \"\", [[500, 0, 200], [0.707107, 0, 0, 0.707107]], [[0, 0, 0], [1, 0, 0, 0]]];"
+WOBJ = ("PERS wobjdata wTable := [FALSE, TRUE, \"\", [[500, 0, 200], [0.707107, 0, 0, 0.707107]],"
+        " [[0, 0, 0], [1, 0, 0, 0]]];")
 
 
 def rt(x, y, z, q="[1,0,0,0]"):
@@ -299,7 +300,8 @@ def test_fswgen_run_shows_the_event_log_of_a_run_an_error_stopped(tmp_path):
     from cli_run import fswgen
 
     (tmp_path / "ev.mod").write_text('MODULE E\nVAR num zero := 0;\nPROC main()\n  WaitTime 0.25;\n'
-                                     '  ErrWrite \\I, "Before", "the division";\n  zero := 1 / zero;\nENDPROC\nENDMODULE\n')
+                                     '  ErrWrite \\I, "Before", "the division";\n  zero := 1 / zero;\n'
+                                     'ENDPROC\nENDMODULE\n')
     r = fswgen("run", "ev.mod", cwd=tmp_path)
     assert r.returncode == 1, r.stderr
     lines = r.stderr.splitlines()

@@ -36,7 +36,8 @@ def test_strfind(rapid):
 
 def test_strmatch_and_strmemb(rapid):
     # StrMatch("Robotics", 1, "bo") = 3; StrMatch("Robotics", 1, "XYZ") = 9 (not found)
-    # StrMemb("Robotics", 2, "aeiou") = TRUE; StrMemb("Robotics", 3, "aeiou") = FALSE; StrMemb("S-721 68 VÄSTERÅS", 3, STR_DIGIT) = TRUE
+    # StrMemb("Robotics", 2, "aeiou") = TRUE; StrMemb("Robotics", 3, "aeiou") = FALSE;
+    # StrMemb("S-721 68 VÄSTERÅS", 3, STR_DIGIT) = TRUE
     assert tp(rapid, """
           TPWrite "" \\Num:=StrMatch("Robotics", 1, "bo");
           TPWrite "" \\Num:=StrMatch("Robotics", 1, "XYZ");

@@ -113,7 +113,8 @@ def test_uimessagebox_btnarray_returns_the_index_and_defaultbtn_on_timeout():
 
 
 def test_uinumentry_limits_and_errors():
-    body = 'n := UINumEntry(\\Message:="Speed" \\InitValue:=5 \\MinValue:=1 \\MaxValue:=10 \\AsInteger);\nTPWrite "" \\Num:=n;'
+    body = ('n := UINumEntry(\\Message:="Speed" \\InitValue:=5 \\MinValue:=1 \\MaxValue:=10 \\AsInteger);\n'
+            'TPWrite "" \\Num:=n;')
     assert run(body, "VAR num n;", pendant_answers=["7"]).tp_lines == ["Speed", ">> 7", "7"]
     for bad in ("11", "2.5"):
         assert "ERR_ANSWER" in fails(body, "VAR num n;", pendant_answers=[bad])
@@ -187,7 +188,8 @@ def test_readstr_removecr_delim_discardheaders(tmp_path):
 
 def test_readstr_stops_after_80_characters(tmp_path):
     (tmp_path / "a.txt").write_bytes(b"a" * 85 + b"\n")
-    body = 'Open "HOME:" \\File:="a.txt", f \\Read;\ns := ReadStr(f);\nTPWrite "" \\Num:=StrLen(s);\nTPWrite ReadStr(f);'
+    body = ('Open "HOME:" \\File:="a.txt", f \\Read;\ns := ReadStr(f);\nTPWrite "" \\Num:=StrLen(s);\n'
+            'TPWrite ReadStr(f);')
     assert files_run(tmp_path, body).tp_lines == ["80", "aaaaa"]
 
 
@@ -416,8 +418,8 @@ ERROR
 @pytest.mark.parametrize("addr", ["192.168.125.1", "0.0.0.0", "10.0.0.1", "example.com", ""])
 def test_only_the_loopback_interface(addr):
     for instr in (f'SocketConnect s, "{addr}", 1025;', f'SocketBind s, "{addr}", 1025;'):
-        r = run("SocketCreate s;\n" + instr + '\nERROR\nTPWrite "refused " \\Bool:=ERRNO=ERR_SOCK_ADDR_INVALID;\nRETURN;',
-                "VAR socketdev s;")
+        r = run("SocketCreate s;\n" + instr
+                + '\nERROR\nTPWrite "refused " \\Bool:=ERRNO=ERR_SOCK_ADDR_INVALID;\nRETURN;', "VAR socketdev s;")
         assert r.tp_lines == ["refused TRUE"]
 
 
@@ -567,7 +569,8 @@ _DECLS = ("VAR num k;\nVAR errnum bf;\nVAR iodev f;\nVAR string s;\nVAR num b{3}
           "VAR rawbytes rb;\nVAR socketdev sk;")
 
 
-@settings(max_examples=int(os.environ.get("LIBIO_EXAMPLES", "30")), deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=int(os.environ.get("LIBIO_EXAMPLES", "30")), deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.sampled_from(_TEMPLATES), st.lists(st.sampled_from(_TRICKY), min_size=3, max_size=3),
        st.lists(st.text(max_size=6), max_size=2))
 def test_odd_arguments_give_rapid_errors_only(tmp_path, template, values, answers):

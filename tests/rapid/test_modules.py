@@ -82,15 +82,18 @@ def test_local_routines_are_invisible_in_other_modules():
 
 def test_a_local_name_hides_a_global_one_of_another_module():
     vc = VirtualController(load_program([
-        ("MODULE A\n  VAR num x := 1;\n  PROC main()\n    b_show;\n    TPWrite \"a \", \\Num:=x;\n  ENDPROC\nENDMODULE\n", "a.mod"),
-        ("MODULE B\n  LOCAL VAR num x := 2;\n  PROC b_show()\n    TPWrite \"b \", \\Num:=x;\n  ENDPROC\nENDMODULE\n", "b.mod")]))
+        ("MODULE A\n  VAR num x := 1;\n  PROC main()\n    b_show;\n    TPWrite \"a \", \\Num:=x;\n"
+         "  ENDPROC\nENDMODULE\n", "a.mod"),
+        ("MODULE B\n  LOCAL VAR num x := 2;\n  PROC b_show()\n    TPWrite \"b \", \\Num:=x;\n"
+         "  ENDPROC\nENDMODULE\n", "b.mod")]))
     assert vc.run().tp_lines == ["b 2", "a 1"]
 
 
 @pytest.mark.parametrize("first,second,msg", [
     ("VAR num x;", "PERS num x := 1;", "b.mod:2:12: semantic error: global 'x' is also declared at a.mod:2:11"),
     ("PROC x()\n  ENDPROC", "VAR num x;", "b.mod:2:11: semantic error: global 'x' is also declared at a.mod:2:8"),
-    ("FUNC num x()\n    RETURN 1;\n  ENDFUNC", "TRAP x\n  ENDTRAP", "b.mod:2:8: semantic error: global 'x' is also declared at a.mod:2:12"),
+    ("FUNC num x()\n    RETURN 1;\n  ENDFUNC", "TRAP x\n  ENDTRAP",
+     "b.mod:2:8: semantic error: global 'x' is also declared at a.mod:2:12"),
 ])
 def test_globals_clashing_across_modules_name_both_places(first, second, msg):
     with pytest.raises(RapidSemanticError) as ei:
@@ -173,7 +176,8 @@ def test_signals_are_declared_to_the_controller_not_in_a_system_module():
 def test_cell_tool_and_work_object_in_a_system_module():
     sys_mod = ("MODULE Cell(SYSMODULE)\n"
                "  PERS tooldata tFsw := [TRUE, [[0, 0, 100], [1, 0, 0, 0]], [1, [0, 0, 1], [1, 0, 0, 0], 0, 0, 0]];\n"
-               "  PERS wobjdata wPlate := [FALSE, TRUE, \"\", [[0, 0, 0], [1, 0, 0, 0]], [[500, 0, 0], [1, 0, 0, 0]]];\n"
+               "  PERS wobjdata wPlate := [FALSE, TRUE, \"\", [[0, 0, 0], [1, 0, 0, 0]],"
+               " [[500, 0, 0], [1, 0, 0, 0]]];\n"
                "ENDMODULE\n")
     main = ("MODULE M\n  VAR num f;\n  PROC main()\n    f := AInput(aiForce);\n"
             "    MoveL [[10,0,0],[1,0,0,0],[0,0,0,0],[9E9,9E9,9E9,9E9,9E9,9E9]], v100, fine, tFsw \\WObj:=wPlate;\n"
@@ -222,4 +226,5 @@ def test_fswgen_run_several_modules_entry_signal_stop(tmp_path):
     r = fswgen_run("M.mod", "W.mod", "cell.sys", cwd=tmp_path)
     assert r.returncode == 2 and "W.mod:4:17: semantic error: undeclared signal 'aiF'" in r.stderr
     r = fswgen_run("M.mod", "W.mod", "cell.sys", "--signal", "aiF=analog", cwd=tmp_path)
-    assert r.returncode == 2 and r.stderr == "fswgen: --signal aiF=analog: expected NAME=KIND with KIND ai, ao, di, do, gi or go\n"
+    assert r.returncode == 2 and r.stderr == ("fswgen: --signal aiF=analog: expected NAME=KIND"
+                                              " with KIND ai, ao, di, do, gi or go\n")

@@ -1,5 +1,4 @@
 """Handlers around conditions, records, parameter alternatives, correction mode, speed."""
-import time
 
 import pytest
 
@@ -149,17 +148,21 @@ def test_incremental_correction_mode(rapid):
     assert res.tp_lines == ["[0,0,2]", "[0,0,0]"]
 
 
-def test_600_traps_well_under_a_second(rapid):
+def test_600_traps_each_run_once_in_simulated_time(rapid):
+    # The speed of this run is measured by benchmarks/interpreter.py (and _bench); here what it
+    # does: 600 traps of the 0.1 s timer in the 60 s waited, one log line each, and no trap runs
+    # more statements than its body has lines (it has no loop), so nothing runs twice.
     from fswgen.reference.rapid._bench import BENCH_MOD
     prog = rapid.load(BENCH_MOD.replace("NTRAPS", "600"), "bench.mod")
     vc = VirtualController(prog, files_dir=rapid.tmp_path, signals={"ai_force": "ai"},
                            hooks=Hooks(analog_input=lambda n, t: 400.0 + t))
-    t0 = time.perf_counter()
     res = vc.run()
-    dt = time.perf_counter() - t0
     assert res.traps_run == {"ctl": 600}
     assert res.files["bench.csv"].count("\n") == 600
-    assert dt < 0.5, dt       # typically ~0.01 s; generous for loaded machines
+    assert res.end_time_s == pytest.approx(60.0)
+    body = BENCH_MOD.split("TRAP ctl", 1)[1].split("ENDTRAP", 1)[0]
+    trap_lines = sum(1 for ln in body.splitlines() if ln.strip())
+    assert 600 <= res.statements <= 600 * trap_lines + 10
 
 
 def test_traps_run_dict_and_end_time(rapid):

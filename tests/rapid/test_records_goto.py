@@ -85,8 +85,10 @@ def test_record_equality_compares_every_component(rapid):
 
 
 def test_records_across_modules_and_local_records():
-    lib = "MODULE Lib\n  RECORD pair\n    num a;\n    num b;\n  ENDRECORD\n  LOCAL RECORD hidden\n    num z;\n  ENDRECORD\nENDMODULE\n"
-    main = ("MODULE M\n  VAR pair p := [1, 2];\n  PROC main()\n    TPWrite \"\" \\Num:=p.a + p.b;\n  ENDPROC\nENDMODULE\n")
+    lib = ("MODULE Lib\n  RECORD pair\n    num a;\n    num b;\n  ENDRECORD\n"
+           "  LOCAL RECORD hidden\n    num z;\n  ENDRECORD\nENDMODULE\n")
+    main = ("MODULE M\n  VAR pair p := [1, 2];\n  PROC main()\n    TPWrite \"\" \\Num:=p.a + p.b;\n"
+            "  ENDPROC\nENDMODULE\n")
     from fswgen.reference.rapid import VirtualController
     prog = load_program([(main, "m.mod"), (lib, "lib.mod")])
     assert VirtualController(prog).run().tp_lines == ["3"]

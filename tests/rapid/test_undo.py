@@ -73,7 +73,8 @@ def test_without_a_stop_no_undo_runs_and_leftovers_are_reported(rapid):
 
 def test_stop_without_undo_handlers_leaves_everything_connected(rapid):
     src = CELL.replace("    UNDO\n      TPWrite \"undo main\";\n      Close log;\n", "")
-    src = src.replace("    UNDO\n      TPWrite \"undo weld \", \\Num:=x;\n      IDelete tick;\n      CorrDiscon cd;\n", "")
+    src = src.replace("    UNDO\n      TPWrite \"undo weld \", \\Num:=x;\n      IDelete tick;\n"
+                      "      CorrDiscon cd;\n", "")
     vc, res = rapid(src, stop_at_s=1.0)
     assert res.stopped_from_outside and res.tp_lines == []
     assert [i["trap"] for i in res.live_interrupts] == ["sample"]
