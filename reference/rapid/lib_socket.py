@@ -96,47 +96,44 @@ def _unpack_gen(c, ctx, node, sig, bound):
             f"{_value_type(c, e, lv.type)}, {a['hex1']}, {a['intx']}, {a['float4']}, {a['ascii']})"]
 
 
-def _declare():
-    builtin("socketdev", "type", value=SocketDev)
-    builtin("rawbytes", "type", value=RawBytes)
-    for name in ("socketstatus", "byte", "inttypes"):
-        builtin(name, "type", value="num")
-    for state, number in _STATUS.items():
-        builtin(f"SOCKET_{state.upper()}", "data", value=("num", number))
-    builtin("WAIT_MAX", "data", value=("num", 8388608))
-    for name, size in _INTTYPES.items():
-        builtin(name, "data", value=("num", size))
-    for name in _ERRORS:
-        builtin(name, "errnum")
-    sock = "VAR socketdev Socket"
-    builtin("SocketCreate", "instruction", sock, code=call_all("_b_socketcreate"), errors=_ERRORS)
-    builtin("SocketBind", "instruction", sock + ", string LocalAddress, num LocalPort",
-            code=call_all("_b_socketbind"), errors=_ERRORS)
-    builtin("SocketListen", "instruction", sock, code=call_all("_b_socketlisten"), errors=_ERRORS)
-    builtin("SocketAccept", "instruction", sock + ", VAR socketdev ClientSocket, \\VAR string ClientAddress, "
-            "\\num Time", code=call_all("_b_socketaccept"), errors=_ERRORS)
-    builtin("SocketConnect", "instruction", sock + ", string Address, num Port, \\num Time",
-            code=call_all("_b_socketconnect"), errors=_ERRORS)
-    builtin("SocketSend", "instruction", sock + ", \\string Str | \\rawbytes RawData | \\byte Data{*}, "
-            "\\num NoOfBytes", code=call_all("_b_socketsend"), errors=_ERRORS + _RAW_ERRORS)
-    builtin("SocketReceive", "instruction", sock + ", \\VAR string Str | \\VAR rawbytes RawData | "
-            "\\VAR byte Data{*}, \\num ReadNoOfBytes, \\VAR num NoRecBytes, \\num Time",
-            code=call_all("_b_socketreceive"), errors=_ERRORS + _RAW_ERRORS)
-    builtin("SocketClose", "instruction", sock, code=call_all("_b_socketclose"))
-    builtin("SocketGetStatus", "function", sock, returns="num", code=call_all("_b_socketgetstatus"))
-    builtin("ClearRawBytes", "instruction", "VAR rawbytes RawData, \\num FromIndex", code=call_all("_b_clearrawbytes"),
-            errors=_RAW_ERRORS)
-    builtin("RawBytesLen", "function", "VAR rawbytes RawData", returns="num", code=call_all("_b_rawbyteslen"))
-    fmt = "\\switch Hex1 | \\inttypes IntX | \\switch Float4 | \\switch ASCII"
-    builtin("PackRawBytes", "instruction", "any Value, VAR rawbytes RawData, \\switch Network, num StartIndex, "
-            + fmt, code=_pack_gen, errors=_RAW_ERRORS)
-    builtin("UnpackRawBytes", "instruction", "VAR rawbytes RawData, \\switch Network, num StartIndex, "
-            "INOUT any Value, " + fmt.replace("switch ASCII", "num ASCII"), code=_unpack_gen, errors=_RAW_ERRORS)
-    builtin("CopyRawBytes", "instruction", "VAR rawbytes FromRawData, num FromIndex, VAR rawbytes ToRawData, "
-            "num ToIndex, \\num NoOfBytes", code=call_all("_b_copyrawbytes"), errors=_RAW_ERRORS)
-
-
-_declare()
+# ---------------------------------------------------------------- declarations
+builtin("socketdev", "type", value=SocketDev)
+builtin("rawbytes", "type", value=RawBytes)
+for _name in ("socketstatus", "byte", "inttypes"):
+    builtin(_name, "type", value="num")
+for _state, _number in _STATUS.items():
+    builtin(f"SOCKET_{_state.upper()}", "data", value=("num", _number))
+builtin("WAIT_MAX", "data", value=("num", 8388608))
+for _name, _size in _INTTYPES.items():
+    builtin(_name, "data", value=("num", _size))
+for _name in _ERRORS:
+    builtin(_name, "errnum")
+_SOCK = "VAR socketdev Socket"
+builtin("SocketCreate", "instruction", _SOCK, code=call_all("_b_socketcreate"), errors=_ERRORS)
+builtin("SocketBind", "instruction", _SOCK + ", string LocalAddress, num LocalPort",
+        code=call_all("_b_socketbind"), errors=_ERRORS)
+builtin("SocketListen", "instruction", _SOCK, code=call_all("_b_socketlisten"), errors=_ERRORS)
+builtin("SocketAccept", "instruction", _SOCK + ", VAR socketdev ClientSocket, \\VAR string ClientAddress, "
+        "\\num Time", code=call_all("_b_socketaccept"), errors=_ERRORS)
+builtin("SocketConnect", "instruction", _SOCK + ", string Address, num Port, \\num Time",
+        code=call_all("_b_socketconnect"), errors=_ERRORS)
+builtin("SocketSend", "instruction", _SOCK + ", \\string Str | \\rawbytes RawData | \\byte Data{*}, "
+        "\\num NoOfBytes", code=call_all("_b_socketsend"), errors=_ERRORS + _RAW_ERRORS)
+builtin("SocketReceive", "instruction", _SOCK + ", \\VAR string Str | \\VAR rawbytes RawData | "
+        "\\VAR byte Data{*}, \\num ReadNoOfBytes, \\VAR num NoRecBytes, \\num Time",
+        code=call_all("_b_socketreceive"), errors=_ERRORS + _RAW_ERRORS)
+builtin("SocketClose", "instruction", _SOCK, code=call_all("_b_socketclose"))
+builtin("SocketGetStatus", "function", _SOCK, returns="num", code=call_all("_b_socketgetstatus"))
+builtin("ClearRawBytes", "instruction", "VAR rawbytes RawData, \\num FromIndex", code=call_all("_b_clearrawbytes"),
+        errors=_RAW_ERRORS)
+builtin("RawBytesLen", "function", "VAR rawbytes RawData", returns="num", code=call_all("_b_rawbyteslen"))
+_FORMAT = "\\switch Hex1 | \\inttypes IntX | \\switch Float4 | \\switch ASCII"
+builtin("PackRawBytes", "instruction", "any Value, VAR rawbytes RawData, \\switch Network, num StartIndex, "
+        + _FORMAT, code=_pack_gen, errors=_RAW_ERRORS)
+builtin("UnpackRawBytes", "instruction", "VAR rawbytes RawData, \\switch Network, num StartIndex, "
+        "INOUT any Value, " + _FORMAT.replace("switch ASCII", "num ASCII"), code=_unpack_gen, errors=_RAW_ERRORS)
+builtin("CopyRawBytes", "instruction", "VAR rawbytes FromRawData, num FromIndex, VAR rawbytes ToRawData, "
+        "num ToIndex, \\num NoOfBytes", code=call_all("_b_copyrawbytes"), errors=_RAW_ERRORS)
 
 
 def _set(ref, value):
