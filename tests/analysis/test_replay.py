@@ -107,7 +107,7 @@ def test_plot(fig8_log, tmp_path):
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-# ------------------------------------------------------------------------------- provenance (issue 9)
+# ------------------------------------------------------------------------------- provenance: the log names its job
 def _with_meta(src: Path, dst: Path, key: str, value: str | None) -> Path:
     lines = src.read_text().split("\n")
     i = next(i for i, l in enumerate(lines) if l.startswith(f"# {key}="))

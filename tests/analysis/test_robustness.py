@@ -77,7 +77,7 @@ def test_markdown_table(rep):
 
 
 def test_linear_unstable_set_is_the_nonlinear_one(rep):
-    # issue 10: the cases whose exact linear loop has rho >= 1 are exactly the ones the nonlinear closed loop
+    # the robustness review's finding: the cases whose exact linear loop has rho >= 1 are exactly the ones the nonlinear closed loop
     # (limits, anti-windup, filter start-up) does not settle in: 26 for the paper's gains
     lin = {(c["plant"], c["nd_plant"], c["hypothesis"]) for c in rep["cases"] if c["linear_rho"] >= 1.0}
     nonlin = {(c["plant"], c["nd_plant"], c["hypothesis"]) for c in rep["cases"] if not c["stable"]}
@@ -87,7 +87,7 @@ def test_linear_unstable_set_is_the_nonlinear_one(rep):
 def test_robust_job_settles_on_every_case():
     rep = robustness("fig7_robust")
     assert rep["unstable"] == 0 and rep["linear_unstable"] == 0
-    assert round(rep["linear_worst_rho"], 4) == 0.9604  # issue 10: run 1, nd 6, raw
+    assert round(rep["linear_worst_rho"], 4) == 0.9604  # the review's worst case: run 1, nd 6, raw
     # the review's C.4: max overshoot 19 %, max noise std 54 N (both run 1, nd 6, raw)
     assert max(c["overshoot_pct"] for c in rep["cases"]) == pytest.approx(19, abs=1.5)
     assert max(c["noise_std_N"] for c in rep["cases"]) == pytest.approx(54, abs=3)
@@ -161,14 +161,14 @@ def test_design_refuses_steptest_job(capsys):
     assert rc == 2 and "job.kind" in err
 
 
-def test_cli_json_fast(capsys):
-    import time
-
-    t = time.perf_counter()
+def test_cli_json_holds_every_case(capsys, rep):
+    # its speed is measured by benchmarks/robustness.py, not asserted here
     assert main(["robustness", "--json"]) == 0
-    assert time.perf_counter() - t < 10
     data = json.loads(capsys.readouterr().out)
-    assert {"stable", "overshoot_pct", "settling_time_s", "steady_state_error_kN", "noise_std_N"} <= set(data["cases"][0])
+    assert len(data["cases"]) == len(rep["cases"]) == 66
+    for case in data["cases"]:
+        assert {"stable", "overshoot_pct", "settling_time_s", "steady_state_error_kN", "noise_std_N"} <= set(case)
+    assert sum(not c["stable"] for c in data["cases"]) == rep["unstable"] > 0
 
 
 def test_refuses_steptest_job(capsys):

@@ -1,4 +1,4 @@
-"""Bad input never crashes and never loses data (issue 6, item 2).
+"""Bad input never crashes and never loses data.
 
 Every case goes through the command line (``fswgen.cli.main`` in process, tests/cli_run.py; a few
 also as ``python -m fswgen.cli``, a process of its own) and must give exit 2, exactly one stderr line
@@ -286,7 +286,7 @@ def _log_cases(logs):
         ("infinite force", "identify", _cell(s, 5, 2, "-inf")[0].encode(), [f":{_cell(s, 5, 2, '-inf')[1]}: column F_raw_kN: not finite"]),
         ("form feed does not shift line numbers", "replay", nan_text.replace("# job=", "# jo\x0cb=", 1).encode(),
          [f":{nan_line}: column F_raw_kN"]),
-        # issue 9: what float() accepts but the robot never writes, and cells the controller cannot hold
+        # what Python's float() accepts but the robot never writes, and cells the controller cannot hold
         ("underscore in a number", "replay", _cell(w, 7, 2, "3_7")[0].encode(),
          [f":{_cell(w, 7, 2, '3_7')[1]}: column F_raw_kN: not a number: '3_7'"]),
         ("Arabic-Indic digits", "replay", _cell(w, 7, 2, "\u0663.\u0667")[0].encode(),
@@ -402,7 +402,7 @@ def test_bad_rapid_run_refused(data, needles, tmp_path):
 @pytest.mark.parametrize("data,needles", [c[1:] for c in RAPID_CASES[:4]], ids=[c[0] for c in RAPID_CASES[:4]])
 def test_bad_rapid_verify_refused(data, needles, tmp_path):
     (tmp_path / "bad.mod").write_bytes(data)
-    if b"PROC main" not in data:  # verify starts main or the job's entry routine (issue 12)
+    if b"PROC main" not in data:  # verify starts main or the job's entry routine (a module may be loaded beside the cell's main)
         needles = ["bad.mod: neither PROC main nor the job's entry routine FswWeld_fig7_constant"]
     refused(cli("verify", "bad.mod", "--job", "fig7_constant", cwd=tmp_path), "fswgen: ", *needles)
 

@@ -1,4 +1,4 @@
-"""Writes only where asked (issue 9, Deliver 3): what an output path may be, where generate writes, temp files.
+"""Writes only where asked: what an output path may be, where generate writes, temp files.
 
 Outputs are replaced only when they are missing or a regular file: a device, FIFO, socket,
 directory or symbolic link is refused with one line and exit 2, before any temporary file is

@@ -342,7 +342,7 @@ def test_depth_within_limits_and_rate_and_anti_windup(precision, scenario):
     limited = col(samples, "limited")
     if precision == "float32":
         q = lambda x: float(F32(x))  # noqa: E731
-        # the limits become float32 literals rounded inward (issue 9): within one ulp, never outside
+        # the limits become float32 literals rounded inward (a limit the robot rounds outward could be crossed): within one ulp, never outside
         lo, hi = f32_up(params.depth_min_mm), f32_down(params.depth_max_mm)
         d_start = q(params.initial_depth_mm)
         assert params.depth_min_mm <= lo <= params.depth_min_mm + ULP32_AT_4P8
@@ -418,7 +418,7 @@ def test_nan_force_anti_windup_invariant():
     params = make_params()
     forces = [3.7] * 5 + [float("nan")] + [3.7] * 20
     samples = run_open(Controller(params, Constant(3.7)), forces)
-    # the NaN trips the range guard (issue 9): the weld stops there, the depth held
+    # the NaN trips the range guard (NaN compares false with both limits): the weld stops there, the depth held
     assert samples[5].fault == 1 and all(s.fault == 0 for s in samples[:5])
     for s in samples[:5]:
         if s.limited:

@@ -117,7 +117,7 @@ def test_models_the_law_cannot_use_are_refused():
         design(DynamicModel(-2.1, 1.2, 0.01, 0.0, 5), PAPER_GAIN_SPEC.poles(0.1))
 
 
-# ------------------------------------------------------------------ [design] method = "robust" (issue 10)
+# ------------------------------------------------------------------ [design] method = "robust"
 import tomllib  # noqa: E402
 from dataclasses import replace  # noqa: E402
 from fswgen.job import JOBS_DIR, JobError, load_job, validate  # noqa: E402
@@ -132,7 +132,7 @@ def test_robust_jobs_get_the_review_gains_and_paper_jobs_keep_theirs():
         g = load_job(paper_job).design().gains
         assert (sig(g.g1, 2), sig(g.g2, 4), sig(g.g3, 3)) == (paper.GAINS["g1"], paper.GAINS["g2"], paper.GAINS["g3"])
         r = load_job(robust_job).design().gains
-        # issue 10's table: tau 1.5 s, wn 8 rad/s, zeta 1.0
+        # the robustness review's design: tau 1.5 s, wn 8 rad/s, zeta 1.0 (docs/design.md)
         assert (round(r.g1, 6), round(r.g2, 6), round(r.g3, 6)) == (-0.013435, -0.147297, 0.141176)
         assert load_job(robust_job).pole_spec() == PoleSpec(1.5, 8.0, 1.0)
 
@@ -192,7 +192,7 @@ def test_robust_module_byte_identical_across_processes():
     assert len(outs) == 1
 
 
-# ------------------------------------------------------------------ what robustness costs (issue 10's table)
+# ------------------------------------------------------------------ what robustness costs (the robustness review's table)
 def _sim(job, seed, preview=0, **plant):
     from fswgen.reference.simulate import closed_loop, trace_metrics
 
@@ -205,7 +205,7 @@ def _sim(job, seed, preview=0, **plant):
 
 
 def test_fig9_mae_with_preview_5_over_seeds_0_to_9():
-    # issue 10: 0.065 kN (paper) vs 0.054 kN (robust), filtered force, seeds 0-9
+    # the review's figures: 0.065 kN (paper) vs 0.054 kN (robust), filtered force, seeds 0-9
     for name, mae in (("fig9_sine", 0.065), ("fig9_robust", 0.054)):
         job = load_job(name)
         got = np.mean([_sim(job, s, preview=5)[1]["mae_kN"] for s in range(10)])
@@ -213,7 +213,7 @@ def test_fig9_mae_with_preview_5_over_seeds_0_to_9():
 
 
 def test_fig8_settling_noise_free_steps_held_15_s():
-    # issue 10: settling 4.1 s vs 6.1 s (2 % band, from each step, noise-free, fig8's gain 1.1, each step held 15 s)
+    # the review's figures: settling 4.1 s vs 6.1 s (2 % band, from each step, noise-free, fig8's gain 1.1, each step held 15 s)
     from fswgen.reference.tracking_controller import Controller
     from fswgen.reference.metrics import step_metrics
     from fswgen.reference.plant import Plant

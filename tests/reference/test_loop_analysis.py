@@ -1,6 +1,6 @@
 """reference/loop_analysis.py against independent computations: a state-space matrix built by running one
 sample of fswgen.reference.tracking_controller.Controller and fswgen.reference.plant.Plant on unit vectors, a dense frequency sweep
-of L from the review's closed form, python-control, and the figures printed in issue 10."""
+of L from the review's closed form, python-control, and the figures of the robustness review (docs/design.md)."""
 
 from __future__ import annotations
 
@@ -40,8 +40,8 @@ from fswgen.reference.reference_signals import make_reference
 
 EQ16 = DynamicModel(**paper.EQ16)
 ROBUST = PoleSpec(1.5, 8.0, 1.0)
-# issue 10's table: the paper's design and (tau 1.5 s, wn 8 rad/s, zeta 1.0)
-ISSUE = {
+# the robustness review's table (docs/design.md): the paper's design and (tau 1.5 s, wn 8 rad/s, zeta 1.0)
+REVIEW = {
     "paper": {"worst": (1.2421, "run 5", 4, "filtered"), "unstable": 26, "gm": 2.16, "pm": 66.2, "dm_s": 0.078,
               "ms": 1.86},
     "robust": {"worst": (0.9604, "run 1", 6, "raw"), "unstable": 0, "gm": 3.07, "pm": 78.5, "dm_s": 1.94, "ms": 1.49},
@@ -148,17 +148,17 @@ def test_characteristic_polynomial_matches_state_space_on_all_66_cases(ss_table,
 
 
 @pytest.mark.parametrize("name", ["paper", "robust"])
-def test_issue_table_worst_case_and_count_from_state_space(ss_table, name):
+def test_review_table_worst_case_and_count_from_state_space(ss_table, name):
     tab = ss_table[name]
     key = max(tab, key=tab.get)
-    rho, plant, nd, hyp = ISSUE[name]["worst"]
+    rho, plant, nd, hyp = REVIEW[name]["worst"]
     assert round(tab[key], 4) == rho and key == (plant, nd, hyp)
-    assert sum(r >= 1.0 for r in tab.values()) == ISSUE[name]["unstable"]
+    assert sum(r >= 1.0 for r in tab.values()) == REVIEW[name]["unstable"]
     w = worst_case(robust_cases(EQ16, gains(ROBUST if name == "robust" else PAPER_GAIN_SPEC), 0.2))
     assert (w.plant, w.nd, w.hypothesis) == (plant, nd, hyp) and round(w.rho, 4) == rho
 
 
-def test_issue_gains_of_the_robust_spec():
+def test_review_gains_of_the_robust_spec():
     g = gains(ROBUST)
     assert (round(g.g1, 6), round(g.g2, 6), round(g.g3, 6)) == (-0.013435, -0.147297, 0.141176)
 
@@ -224,15 +224,15 @@ def sweep_margins(w, L):
 
 
 @pytest.mark.parametrize("name, spec", [("paper", PAPER_GAIN_SPEC), ("robust", ROBUST)])
-def test_margins_filtered_against_sweep_and_issue(name, spec):
+def test_margins_filtered_against_sweep_and_review(name, spec):
     sw = sweep_margins(*dense_loop(spec, "filtered"))
     m = margins(loop_controller(EQ16, gains(spec), 0.2), nominal()).summary()
-    iss = ISSUE[name]
-    # the issue's figures, to their printed digits
-    assert round(sw["gm"], 2) == iss["gm"] and round(m["gain_margin"], 2) == iss["gm"]
-    assert round(sw["pms"][0][1], 1) == iss["pm"] and round(m["phase_margin_deg"], 1) == iss["pm"]
-    assert m["delay_margin_s"] == pytest.approx(iss["dm_s"], abs=0.005 if name == "robust" else 5e-4)
-    assert round(sw["ms"], 2) == iss["ms"] and round(m["ms"], 2) == iss["ms"]
+    rev = REVIEW[name]
+    # the review's figures, to their printed digits
+    assert round(sw["gm"], 2) == rev["gm"] and round(m["gain_margin"], 2) == rev["gm"]
+    assert round(sw["pms"][0][1], 1) == rev["pm"] and round(m["phase_margin_deg"], 1) == rev["pm"]
+    assert m["delay_margin_s"] == pytest.approx(rev["dm_s"], abs=0.005 if name == "robust" else 5e-4)
+    assert round(sw["ms"], 2) == rev["ms"] and round(m["ms"], 2) == rev["ms"]
     # module (refined crossovers) against the sweep (grid step 1.6e-4 rad/s)
     assert len(m["gain_crossovers"]) == len(sw["pms"]) == (6 if name == "paper" else 1)
     for c, (wc, pm) in zip(m["gain_crossovers"], sw["pms"]):
@@ -243,7 +243,7 @@ def test_margins_filtered_against_sweep_and_issue(name, spec):
 
 
 def test_delay_margin_is_the_minimum_over_crossovers_not_the_first():
-    # the trap of the issue: PM / wc at the first crossover gives 7.7 samples for the paper's design
+    # the trap: PM / wc at the first crossover gives 7.7 samples for the paper's design
     m = margins(loop_controller(EQ16, gains(PAPER_GAIN_SPEC), 0.2), nominal())
     first = m.gain_crossovers[0]
     assert math.radians(first.phase_margin_deg) / first.w_rad_s / 0.1 == pytest.approx(7.7, abs=0.05)
@@ -270,10 +270,17 @@ def test_python_control_agrees_with_frd_and_shows_the_trap():
     L = control.tf(np.polymul(Nc, Np), np.polymul(Dc, Dp), 0.1)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        gm_default = control.stability_margins(L)[0]
+        gm_default, _, _, wpc_default, _, _ = control.stability_margins(L)
         gm, pm, sm, wpc, wgc, wms = control.stability_margins(L, method="frd", returnall=True)
-    assert gm_default == pytest.approx(0.696, abs=0.005)  # the spurious gain margin at w = 0 (integrator)
     m = margins(ctrl, nominal())
+    # The trap: the default method finds a "phase crossover" at the SPC's integrator (w = 0, |L| infinite)
+    # and reports a gain margin below 1 there, for a loop that is stable at its nominal gain. Its value is
+    # ill-conditioned (0.70-0.71 with the same libraries on different machines), so only its side of 1 and
+    # its place are asserted; frd, sampling (0, pi/T], has no such crossover.
+    assert spectral_radius(ctrl, nominal()) < 1.0
+    assert gm_default < 1.0 < m.gain_margin
+    assert wpc_default < 0.01 * min(wpc)
+    assert min(wpc) > 1.0 and all(c.w_rad_s > 1.0 for c in m.gain_crossovers)
     assert [c.w_rad_s for c in m.gain_crossovers] == pytest.approx(list(wgc), abs=1e-3)
     assert [c.phase_margin_deg for c in m.gain_crossovers] == pytest.approx(list(pm), abs=0.01)
     assert m.gain_margin == pytest.approx(min(gm), rel=1e-6)
