@@ -154,9 +154,23 @@ def test_pre_commit_hooks_run_real_commands():
             build_parser().parse_args(e.split())
 
 
+def dependency_dirs() -> list[str]:
+    """The folders this interpreter imports fswgen's dependencies from, for a new venv to see them: its own
+    site-packages and wherever each dependency was found (a venv over system packages, a user site).
+    Named in a .pth file they are added to sys.path as folders, without running the .pth files in them, so
+    the editable install's finder does not come along and fswgen is imported from the wheel."""
+    import importlib
+    import sysconfig
+
+    dirs = [sysconfig.get_path("purelib"), sysconfig.get_path("platlib")]
+    for name in ("jinja2", "markupsafe", "numpy", "scipy", "control", "lark", "matplotlib"):
+        dirs.append(str(Path(importlib.import_module(name).__file__).resolve().parents[1]))
+    return [d for i, d in enumerate(dirs) if d not in dirs[:i] and not Path(d).is_relative_to(REPO_ROOT)]
+
+
 @pytest.mark.slow
 def test_wheel_holds_only_fswgen_and_runs_from_a_fresh_venv(tmp_path):
-    """pip wheel . (isolated build), then the wheel in a venv that sees this interpreter's packages."""
+    """pip wheel . (isolated build), then the wheel in a new venv that sees this interpreter's dependencies."""
     # built from a copy of the sources: an in-tree build/ of an earlier run could add files since deleted
     src, dist = tmp_path / "src", tmp_path / "dist"
     src.mkdir()
@@ -174,12 +188,18 @@ def test_wheel_holds_only_fswgen_and_runs_from_a_fresh_venv(tmp_path):
                  "fswgen/verify_tolerances.toml", "fswgen/reference/rapid/rapid.lark"):
         assert data in names
     env_dir = tmp_path / "venv"
-    venv.create(env_dir, system_site_packages=True, with_pip=True)
+    # not system_site_packages: from inside a venv that would show the base interpreter's packages, not these
+    venv.create(env_dir, with_pip=True)
     py = env_dir / "bin" / "python"
+    site_packages = subprocess.run([py, "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"], check=True,
+                                   capture_output=True, text=True).stdout.strip()
+    (Path(site_packages) / "running_interpreter.pth").write_text("".join(d + "\n" for d in dependency_dirs()))
     subprocess.run([py, "-m", "pip", "install", "-q", "--no-deps", "--no-index", str(wheel)], check=True, timeout=600)
-    where = subprocess.run([py, "-c", "import fswgen; print(fswgen.__file__)"], check=True, capture_output=True,
-                           text=True, cwd=tmp_path).stdout
-    assert where.startswith(str(env_dir)), where
+    where = subprocess.run([py, "-c", "import fswgen, lark; print(fswgen.__file__)"], check=True, capture_output=True,
+                           text=True, cwd=tmp_path, env={k: v for k, v in os.environ.items() if k != "PYTHONPATH"})
+    # the wheel's fswgen, not the checkout's (nor an editable install's) that this interpreter imports
+    assert Path(where.stdout.strip()).is_relative_to(site_packages), where.stdout
+    assert not Path(where.stdout.strip()).resolve().is_relative_to(REPO_ROOT), where.stdout
     work = tmp_path / "work"
     work.mkdir()
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
