@@ -13,13 +13,15 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from fswgen.reference.input_error import InputError
+
 _KINDS = {"DI": "di", "DO": "do", "AI": "ai", "AO": "ao", "GI": "gi", "GO": "go"}
 _ATTR = re.compile(r'\s*-(\w+)\s+("(?:[^"\\]|\\.)*"|[^\s"]+)')
 _SECTION = re.compile(r"^([A-Z][A-Z0-9_]*):\s*$")
 _NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]{0,31}")
 
 
-class EioError(ValueError):
+class EioError(InputError):
     """A line of the file that is not a signal instance; str() is one line naming the file and line."""
 
 

@@ -17,12 +17,14 @@ import stat
 import tempfile
 from pathlib import Path
 
+from fswgen.reference.input_error import InputError
+
 #: write_atomic's temporary files: ``.NAME.XXXXXXXX.tmp`` beside NAME (mkstemp's 8 random characters).
 #: A kill -9 during the write leaves one behind; generate removes them and --check fails on them.
 TEMP_FILE = re.compile(r"^\.(?P<name>.+)\.[A-Za-z0-9_]{8}\.tmp$")
 
 
-class OutputPathError(ValueError):
+class OutputPathError(InputError):
     """An output that cannot or must not be written; str() is one line naming the path."""
 
     def __init__(self, path, reason: str):
@@ -133,7 +135,7 @@ def _mode_of(path: Path) -> int:
 MAX_INPUT_BYTES = 64 * 1024 * 1024
 
 
-class InputFileError(ValueError):
+class InputFileError(InputError):
     """An input path that cannot be read as a text file; str() is the reason, without the path."""
 
 

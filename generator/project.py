@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from fswgen.files import InputFileError, read_input_text
+from fswgen.reference.input_error import InputError
 
 CONFIG_FILE = "fswgen.toml"
 PYPROJECT = "pyproject.toml"
@@ -33,7 +34,7 @@ JOBS_DIR = PACKAGE_DIR / "jobs"
 SHIPPED_LABEL_DIR = "generator/jobs"
 
 
-class ProjectError(ValueError):
+class ProjectError(InputError):
     """A project configuration that cannot be used; str() is one line naming the file and the key."""
 
 

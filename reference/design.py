@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fswgen.reference.model import DynamicModel
+from fswgen.reference.input_error import InputError
 
 
 @dataclass(frozen=True)
@@ -66,7 +67,7 @@ class Design:
         return _match_error(self.desired_poles, self.achieved_poles)
 
 
-class DesignError(ValueError):
+class DesignError(InputError):
     """A pole specification or model the controller cannot be designed for."""
 
 

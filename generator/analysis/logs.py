@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from fswgen.files import InputFileError, read_input_text
+from fswgen.reference.input_error import InputError
 from fswgen.reference.module_contract import LOG_COMMENT, LOG_KEY_SEPARATOR, LOG_SEPARATOR
 
 #: a number as the robot writes it (ASCII only: re.ASCII keeps \d from matching other scripts' digits)
@@ -32,7 +33,7 @@ FORCE_IN_N_KN = 100.0
 FORCE_COLUMN = "F_raw_kN"  # a column of both kinds' logs (module_contract.LOG_COLUMNS)
 
 
-class LogError(ValueError):
+class LogError(InputError):
     """A malformed log; str() is the one-line message for the user."""
 
     def __init__(self, path, line: int | None, message: str):

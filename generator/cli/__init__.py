@@ -14,12 +14,10 @@ import argparse
 import sys
 
 from fswgen import __version__
-from fswgen.analysis.logs import LogError
 from fswgen.cli import check, design, generate, identify, init, replay, review, robustness, run, simulate, verify
-from fswgen.cli.common import DEFAULT_JOB, RunInputError, UsageError
-from fswgen.files import OutputPathError, check_output_dir, check_output_file
-from fswgen.job import JobError
-from fswgen.project import ProjectError
+from fswgen.cli.common import DEFAULT_JOB, UsageError
+from fswgen.files import check_output_dir, check_output_file
+from fswgen.reference.input_error import EXIT_CODE, InputError
 
 __all__ = ["DEFAULT_JOB", "OUTPUTS", "UsageError", "build_parser", "main"]
 
@@ -43,12 +41,9 @@ def main(argv: list[str] | None = None) -> int:
         _check_common_options(args)
         _check_outputs(args)
         return args.func(args)
-    except JobError as exc:
+    except InputError as exc:
         print(f"fswgen: {exc}", file=sys.stderr)
-        return 2
-    except (UsageError, RunInputError, LogError, OutputPathError, ProjectError) as exc:
-        print(f"fswgen: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_CODE
     except BrokenPipeError:
         return 0
     except OSError as exc:  # an output path that cannot be written (a folder, a file where a folder goes)

@@ -121,6 +121,8 @@ def cmd_run(args) -> int:
             try:
                 vc = VirtualController(program, files_dir=files_dir, signals=signals, hooks=Hooks(tpwrite=tp),
                                        inputs=inputs, signal_bits=signal_bits, **settings)
+            except RapidSyntaxError:  # a ValueError too (InputError), reported as it is below
+                raise
             except ValueError as exc:  # a signal table the controller refuses (checked above; a backstop)
                 raise RunInputError(f"{path}: {exc}") from None
             result = vc.run(args.entry)

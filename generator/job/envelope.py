@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from fswgen.codegen.rapid_format import MAX_STRING, PREDEFINED, RapidFormatError, check_identifier
 from fswgen.reference import module_contract as contract
 from fswgen.reference import paper
+from fswgen.reference.input_error import InputError
 
 # --------------------------------------------------------------------------- the numbers
 # Depth (paper section V). A job may narrow these, never widen them: below 4.17 mm the
@@ -187,7 +188,7 @@ def rules_markdown() -> str:
     return "\n".join(rows)
 
 
-class EnvelopeError(ValueError):
+class EnvelopeError(InputError):
     """A job outside the envelope: ``key`` is the dotted key, str() the message with the rule id."""
 
     def __init__(self, key: str, message: str, rule: str):

@@ -14,6 +14,7 @@ from fswgen.job import envelope as env
 from fswgen.project import JOBS_DIR, SHIPPED_LABEL_DIR, shown
 from fswgen.reference import module_contract as contract
 from fswgen.reference import paper
+from fswgen.reference.input_error import InputError
 
 REQUIRED = object()
 FLT32_MAX = 3.4028234663852886e38
@@ -47,7 +48,7 @@ def shown_job_path(path: Path | str) -> str:
     return text
 
 
-class JobError(ValueError):
+class JobError(InputError):
     """A bad job file; str() is the one-line message for the user, naming the file by shown_job_path.
     ``path`` is the path as given."""
 

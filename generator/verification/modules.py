@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from fswgen.reference.input_error import InputError
 
-class ModuleInputError(ValueError):
+
+class ModuleInputError(InputError):
     """Exit 2: a module that does not load, or bad input for a run; str() is one line."""
 
 

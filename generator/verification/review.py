@@ -28,6 +28,7 @@ from pathlib import Path
 
 from fswgen.files import InputFileError, read_input_bytes
 from fswgen.job import JobError, load_job
+from fswgen.reference.input_error import InputError
 
 WORKTREE = None  # --head default: the working tree
 GIT_TIMEOUT_S = 60
@@ -54,7 +55,7 @@ GATE_KEYS = ("robust", "verify", "limits", "max_increase_pct")
 ROBUST_GATES = ("off", "pass", "no-worse")
 
 
-class ReviewError(ValueError):
+class ReviewError(InputError):
     """Bad input to review (exit 2); str() is the one-line message."""
 
 

@@ -2,13 +2,14 @@
 from __future__ import annotations
 
 from . import abb_names as _abb
+from ..input_error import InputError
 
 
 class RapidError(Exception):
     """Base of every error this package reports; str() is always one line."""
 
 
-class RapidSyntaxError(RapidError):
+class RapidSyntaxError(RapidError, InputError):
     """Load-time error: the text is not RAPID. str(): ``FILE:LINE:COL: syntax error: ...``."""
 
     kind = "syntax error"

@@ -448,3 +448,45 @@ def test_kb1_threshold_follows_verify_u_tolerance():
     assert KB1_MIN == pytest.approx(10 * 2.4e-7 / (tol - 5e-5), rel=0.05)
     kb1 = load_job("fig7_constant").dynamic_model().b1 * load_job("fig7_constant").process_factor()
     assert kb1 > 4 * KB1_MIN  # eq. 16 is far from it
+
+
+def test_every_bad_input_error_is_an_input_error():
+    """The command line exits 2 on InputError alone: each error class a bad input raises must derive from it
+    (one not deriving would reach the user as a traceback)."""
+    from fswgen.analysis.logs import LogError
+    from fswgen.cli.check import CheckInputError
+    from fswgen.cli.common import UsageError
+    from fswgen.eio import EioError
+    from fswgen.files import InputFileError, OutputPathError
+    from fswgen.job.envelope import EnvelopeError
+    from fswgen.job.schema import JobError
+    from fswgen.project import ProjectError
+    from fswgen.reference.design import DesignError
+    from fswgen.reference.input_error import InputError
+    from fswgen.reference.rapid import RapidSemanticError, RapidSyntaxError, UnsupportedConstruct
+    from fswgen.verification.modules import ModuleInputError
+    from fswgen.verification.review import ReviewError
+    from fswgen.verification.verify import VerifyInputError
+
+    classes = (LogError, CheckInputError, UsageError, EioError, InputFileError, OutputPathError, EnvelopeError,
+               JobError, ProjectError, DesignError, RapidSyntaxError, RapidSemanticError, UnsupportedConstruct,
+               ModuleInputError, ReviewError, VerifyInputError)
+    assert [c.__name__ for c in classes if not issubclass(c, InputError)] == []
+    # callers that catch ValueError around a parse keep catching every one of them
+    assert issubclass(InputError, ValueError)
+
+
+def test_an_input_error_of_any_class_exits_2_with_its_line(monkeypatch, capsys):
+    """main() turns an InputError raised anywhere in a command into exit 2 and its one line, not a traceback."""
+    from fswgen.cli import main
+    from fswgen.cli import design as design_command
+    from fswgen.reference.design import DesignError
+
+    def refuse(args):
+        raise DesignError("poles: cannot place a pole at z = 1.5 (outside the unit circle)")
+
+    monkeypatch.setattr(design_command, "cmd_design", refuse)
+    assert main(["design", "fig7_constant"]) == 2
+    captured = capsys.readouterr()
+    assert captured.err == "fswgen: poles: cannot place a pole at z = 1.5 (outside the unit circle)\n"
+    assert captured.out == ""
