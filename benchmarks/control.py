@@ -431,7 +431,8 @@ def main(argv=None) -> int:
         for name, t in tj.items():
             unit = "kN" if t["objective"] == "iae" else "kN^2"
             print(f"  {jname:14s} {name:9s} kp = {t['kp']:.4f}, ki = {t['ki']:.4f}; cost {t['cost']:.5g} {unit}"
-                  f" (grid best {t['grid_best'][0]:.3f}, {t['grid_best'][1]:.4f}); rho {t['rho']:.4f}, Ms {t['ms']:.2f};"
+                  f" (grid best {t['grid_best'][0]:.3f}, {t['grid_best'][1]:.4f}); rho {t['rho']:.4f},"
+                  f" Ms {t['ms']:.2f};"
                   f" {t['evaluations']} runs, {t['seconds']:.1f} s")
     print(f"no SPC law reproduces the paper row with e1 kept: max |diff| {consistency:.3g}")
     hdr = (f"{'job':14s} {'controller':17s} {'filtered std':>13s} {'MAE':>9s} {'measured std':>13s} {'MAE':>9s}"
@@ -448,11 +449,13 @@ def main(argv=None) -> int:
         for i, (name, row) in enumerate(stable + unstable):
             lin = row["linear"]
             if unstable and name == unstable[0][0]:
-                print(f"{'':14s} linearly unstable (rho >= 1), no competitor: its figures are a limit cycle the rate limit holds")
+                print(f"{'':14s} linearly unstable (rho >= 1), no competitor: its figures are a limit cycle the"
+                      " rate limit holds")
             ms = "-" if lin["ms"] is None else f"{lin['ms']:.2f}"
             print(f"{label:14s} {name:17s} {row['filtered']['std_N']:10.1f} N {row['filtered']['mae_kN']:6.4f} kN"
-                  f" {row['measured']['std_N']:10.1f} N {row['measured']['mae_kN']:6.4f} kN {100 * row['at_limit_fraction']:8.1f}%"
-                  f" {100 * row['limited_fraction']:7.1f}% {lin['rho']:7.4f} {ms:>6s}{'' if lin['stable'] else '  UNSTABLE'}")
+                  f" {row['measured']['std_N']:10.1f} N {row['measured']['mae_kN']:6.4f} kN"
+                  f" {100 * row['at_limit_fraction']:8.1f}% {100 * row['limited_fraction']:7.1f}% {lin['rho']:7.4f}"
+                  f" {ms:>6s}{'' if lin['stable'] else '  UNSTABLE'}")
             label = (f"  seed {seeds[0]}" if len(seeds) == 1 else f"  seeds 0-{seeds[-1]}") if i == 0 else ""
         b = jr["bound"]
         print(f"{'':14s} {'MV bound':17s} {b['filtered']['std_N']:10.1f} N {b['filtered']['mae_kN']:6.4f} kN"

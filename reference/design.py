@@ -124,7 +124,8 @@ def check_model(model: DynamicModel) -> None:
     if model.b1 == 0.0:
         raise DesignError("model b1 is zero: eq. 27 divides by b1")
     if abs(model.b2 / model.b1) >= 1.0:
-        raise DesignError(f"model zero -b2/b1 = {-model.b2 / model.b1:.4g} is outside the unit circle: eq. 27 would cancel it")
+        raise DesignError(f"model zero -b2/b1 = {-model.b2 / model.b1:.4g} is outside the unit circle:"
+                          " eq. 27 would cancel it")
 
 
 def closed_loop_poles_control(model: DynamicModel, gains: Gains) -> np.ndarray:

@@ -85,7 +85,7 @@ def rls_identify(f, x, nd: int = 5, y=None, P0: float = 100.0, reset_fraction: f
     P_init = P0 * np.eye(4)
     threshold = reset_fraction * P0
     P = P_init.copy()
-    I = np.eye(4)
+    identity = np.eye(4)
     hist = np.empty((n - k0, 4))
     resets = 0
     for i, k in enumerate(range(k0, n)):
@@ -93,7 +93,7 @@ def rls_identify(f, x, nd: int = 5, y=None, P0: float = 100.0, reset_fraction: f
         Pphi = P @ phi
         q = Pphi / (1.0 + phi @ Pphi)                      # eq. 13
         eta = eta + q * (yt[k] - phi @ eta)                # eq. 14
-        P = (I - np.outer(q, phi)) @ P                     # eq. 15
+        P = (identity - np.outer(q, phi)) @ P              # eq. 15
         if np.any(np.diag(P) < threshold):                 # covariance reset
             P = P_init.copy()
             resets += 1

@@ -62,8 +62,9 @@ class ControllerParams:
     initial_depth_mm: float = 4.5
     force_scale_kN_per_V: float = 1.0  # analog input -> kN
     force_offset_kN: float = 0.0
-    # Guards (a broken sensor or a crash must not drive the tool): a reading outside [sensor_min_kN, sensor_max_kN], above force_abort_kN,
-    # or the same reading frozen_samples times in a row stops the weld with the depth held.
+    # Guards, so that a broken sensor or a crash does not drive the tool: a reading outside [sensor_min_kN,
+    # sensor_max_kN], above force_abort_kN, or the same reading frozen_samples times in a row stops the weld with
+    # the depth held.
     sensor_min_kN: float = 0.5
     sensor_max_kN: float = 6.0
     force_abort_kN: float = 5.5

@@ -295,7 +295,8 @@ def test_the_readme_is_short_and_has_transcripts():
     assert {"design", "generate", "verify", "run", "identify", "replay"} <= commands
 
 
-OUTPUT_BLOCK = re.compile(r"^<!-- output: (fswgen [^(\n]*?)\s*(?:\([^\n]*\))? -->\n(.*?)^<!-- end output -->$", re.M | re.S)
+OUTPUT_BLOCK = re.compile(r"^<!-- output: (fswgen [^(\n]*?)\s*(?:\([^\n]*\))? -->\n(.*?)^<!-- end output -->$",
+                          re.M | re.S)
 OUTPUT_BLOCKS = [(p, m[1], m[2]) for p in PAGES for m in OUTPUT_BLOCK.finditer(p.read_text())]
 
 

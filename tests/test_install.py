@@ -88,7 +88,8 @@ def test_init_replaces_nothing(tmp_path, monkeypatch, capsys):
 
 
 def test_project_in_pyproject_with_own_folders(tmp_path, monkeypatch, capsys):
-    (tmp_path / "pyproject.toml").write_text('[project]\nname = "cell"\n\n[tool.fswgen]\njobs = "welds"\nout = "robot/src"\n')
+    (tmp_path / "pyproject.toml").write_text(
+        '[project]\nname = "cell"\n\n[tool.fswgen]\njobs = "welds"\nout = "robot/src"\n')
     (tmp_path / "welds").mkdir()
     (tmp_path / "welds" / "seam.toml").write_bytes((JOBS_DIR / "fig7_constant.toml").read_bytes())
     (tmp_path / "docs").mkdir()

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import shutil
 from pathlib import Path
 
 import pytest
@@ -93,7 +92,7 @@ def _bad(tmp_path, logs, edit) -> Path:
 
 
 def _header(lines):
-    return next(i for i, l in enumerate(lines) if l.startswith("k,"))
+    return next(i for i, line in enumerate(lines) if line.startswith("k,"))
 
 
 def _cell(lines, row, col, value):
@@ -105,15 +104,16 @@ def _cell(lines, row, col, value):
 
 
 CASES = {
-    "missing column": (lambda L: [l.replace("k,t_s,F_raw_kN,d_cmd_mm", "k,t_s,F_kN,d_cmd_mm") for l in L],
+    "missing column": (lambda L: [line.replace("k,t_s,F_raw_kN,d_cmd_mm", "k,t_s,F_kN,d_cmd_mm") for line in L],
                        "missing column 'F_raw_kN'", True),
     "non-numeric": (lambda L: _cell(L, 41, 2, "3.1x"), "column F_raw_kN: not a number: '3.1x'", True),
     "time not increasing": (lambda L: _cell(L, 60, 1, "5.80"), "t_s does not increase (5.9 then 5.8)", True),
     "too short": (lambda L: L[: _header(L) + 51], "has 50 samples, needs at least 100", False),
     "one depth": (lambda L: L[: _header(L) + 101], "too short: needs steady segments at 2 depths", False),
-    "no operating point": (lambda L: [l for l in L if not l.startswith("# v_mm_s=")], "no '# v_mm_s=' line", False),
+    "no operating point": (lambda L: [line for line in L if not line.startswith("# v_mm_s=")],
+                           "no '# v_mm_s=' line", False),
     "wrong cell count": (lambda L: _cell(L, 10, 3, "4.191,1"), "has 5 cells, the header has 4", True),
-    "weld log": (lambda L: [l.replace("# kind=steptest", "# kind=weld") for l in L], "is a 'weld' log", False),
+    "weld log": (lambda L: [line.replace("# kind=steptest", "# kind=weld") for line in L], "is a 'weld' log", False),
     "k jumps": (lambda L: L[: _header(L) + 31] + L[_header(L) + 32:], "k jumps from 29 to 31", True),
 }
 

@@ -9,7 +9,7 @@ import pytest
 
 from fswgen.cli import main
 from fswgen.job import load_job
-from fswgen.analysis.replay import replay, tolerances
+from fswgen.analysis.replay import replay
 from fswgen.reference.cell import run_cell
 from fswgen.reference.rapid import load_program
 
@@ -33,7 +33,7 @@ def fig8_log(tmp_path_factory) -> Path:
 
 def _edit(src: Path, dst: Path, k: int, column: str, delta: float) -> None:
     lines = src.read_text().splitlines()
-    h = next(i for i, l in enumerate(lines) if l.startswith("k,"))
+    h = next(i for i, line in enumerate(lines) if line.startswith("k,"))
     cols = lines[h].split(",")
     c = lines[h + 1 + k].split(",")
     assert int(c[0]) == k
@@ -92,7 +92,7 @@ def test_wrong_job_is_a_mismatch(fig8_log, capsys):
 
 def test_bad_input_exit_2(fig8_log, tmp_path, capsys):
     lines = fig8_log.read_text().splitlines()
-    h = next(i for i, l in enumerate(lines) if l.startswith("k,"))
+    h = next(i for i, line in enumerate(lines) if line.startswith("k,"))
     p = tmp_path / "gap.csv"
     p.write_text("\n".join(lines[: h + 11] + lines[h + 12:]) + "\n")
     assert main(["replay", str(p), "--job", "fig8_steps"]) == 2
@@ -110,7 +110,7 @@ def test_plot(fig8_log, tmp_path):
 # ------------------------------------------------------------------------------- provenance: the log names its job
 def _with_meta(src: Path, dst: Path, key: str, value: str | None) -> Path:
     lines = src.read_text().split("\n")
-    i = next(i for i, l in enumerate(lines) if l.startswith(f"# {key}="))
+    i = next(i for i, line in enumerate(lines) if line.startswith(f"# {key}="))
     if value is None:
         del lines[i]
     else:

@@ -77,8 +77,8 @@ def test_markdown_table(rep):
 
 
 def test_linear_unstable_set_is_the_nonlinear_one(rep):
-    # the robustness review's finding: the cases whose exact linear loop has rho >= 1 are exactly the ones the nonlinear closed loop
-    # (limits, anti-windup, filter start-up) does not settle in: 26 for the paper's gains
+    # the robustness review's finding: the cases whose exact linear loop has rho >= 1 are exactly the ones the
+    # nonlinear closed loop (limits, anti-windup, filter start-up) does not settle in: 26 for the paper's gains
     lin = {(c["plant"], c["nd_plant"], c["hypothesis"]) for c in rep["cases"] if c["linear_rho"] >= 1.0}
     nonlin = {(c["plant"], c["nd_plant"], c["hypothesis"]) for c in rep["cases"] if not c["stable"]}
     assert lin == nonlin and len(lin) == 26 == rep["linear_unstable"]
@@ -114,10 +114,12 @@ def test_design_robust_json_keys(capsys):
     d = json.loads(out)
     assert rc == 1
     assert len(d["robust"]["cases"]) == 66 and set(d["robust"]["cases"][0]) == {"plant", "nd", "hypothesis", "rho"}
-    assert d["robust"]["worst"] == {"plant": "run 5", "nd": 4, "hypothesis": "filtered", "rho": pytest.approx(1.2421, abs=5e-5)}
+    assert d["robust"]["worst"] == {"plant": "run 5", "nd": 4, "hypothesis": "filtered",
+                                    "rho": pytest.approx(1.2421, abs=5e-5)}
     assert d["robust"]["unstable"] == 26 and d["robust"]["rho_max"] == 0.97
     for hyp in ("filtered", "raw"):
-        assert {"gain_margin", "phase_margin_deg", "delay_margin_s", "delay_margin_samples", "ms"} <= set(d["margins"][hyp])
+        assert {"gain_margin", "phase_margin_deg", "delay_margin_s", "delay_margin_samples", "ms"} <= set(
+            d["margins"][hyp])
     sg = d["suggested"]
     assert (sg["tau_s"], sg["wn_rad_s"], sg["zeta"]) == (1.5, 8.0, 1.0) and len(sg["gains"]) == 3
     assert sg["worst_rho"] == pytest.approx(0.9604, abs=5e-5)
@@ -131,7 +133,8 @@ def test_design_robust_shipped_robust_job_passes(capsys):
 
 
 def test_design_robust_options(capsys):
-    rc, out, _ = _design(capsys, "fig7_robust", "--robust", "--json", "--exclude", "run1=b1 < 0 against run 5 at the same v, w",
+    rc, out, _ = _design(capsys, "fig7_robust", "--robust", "--json",
+                         "--exclude", "run1=b1 < 0 against run 5 at the same v, w",
                          "--gain-factor", "1.5", "--rho-max", "0.985")
     d = json.loads(out)
     assert rc == 0 and len(d["robust"]["cases"]) == 10 * 3 * 3 * 2

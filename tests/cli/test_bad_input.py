@@ -73,21 +73,30 @@ JOB_CASES = [
     ("unknown key in [robot]", add(FIG7, "robot", "forcesignal = 'ai1'"), ["robot.forcesignal: unknown key"]),
     ("unknown top-level key", "speed = 2.0\n" + FIG7, ["speed: unknown section"]),
     ("bool for an integer", edit(FIG7, ("seed = 7", "seed = true")), ["plant.seed: must be an integer, got bool True"]),
-    ("table for a number", edit(FIG7, ("level_kN = 3.7", "level_kN = {kN = 3.7}")), ["reference.level_kN: must be a number, got dict"]),
-    ("array for a table", "filter = [0.0152]\n" + edit(FIG7, ("[filter]\nR_kN2 = 0.0152\n", "")), ["bad.toml: filter: must be a table"]),
-    ("nan reference", edit(FIG7, ("level_kN = 3.7", "level_kN = nan")), ["reference.level_kN: must be finite, got nan"]),
-    ("-inf initial depth", edit(FIG7, ("initial_depth_mm = 4.5", "initial_depth_mm = -inf")), ["process.initial_depth_mm: must be finite, got -inf"]),
+    ("table for a number", edit(FIG7, ("level_kN = 3.7", "level_kN = {kN = 3.7}")),
+     ["reference.level_kN: must be a number, got dict"]),
+    ("array for a table", "filter = [0.0152]\n" + edit(FIG7, ("[filter]\nR_kN2 = 0.0152\n", "")),
+     ["bad.toml: filter: must be a table"]),
+    ("nan reference", edit(FIG7, ("level_kN = 3.7", "level_kN = nan")),
+     ["reference.level_kN: must be finite, got nan"]),
+    ("-inf initial depth", edit(FIG7, ("initial_depth_mm = 4.5", "initial_depth_mm = -inf")),
+     ["process.initial_depth_mm: must be finite, got -inf"]),
     ("inf in an array", edit(FIG7, (REF, 'kind = "steps"\nlevels_kN = [3.4, inf]\ndurations_s = [6.0, 6.0]')),
      ["reference.levels_kN[1]: must be a finite number, got float inf"]),
-    ("nan in design.poles", add(FIG7, "design", "poles = [[0.5, 0.0], [0.1, nan], [0.1, 0.2]]"), ["design.poles[1][1]: must be a finite number"]),
-    ("integer beyond float", edit(FIG7, ("v_mm_s = 2.18", f"v_mm_s = {BIG}")), ["process.v_mm_s: must be finite, got an integer of 401 digits"]),
-    ("integer beyond float in an array", add(FIG7, "robot", f"start_mm = [0.0, {BIG}, 0.0]"), ["robot.start_mm[1]: must be a finite number"]),
-    ("string in a number array", add(FIG7, "robot", 'orient_quat = [0.0, 1.0, 0.0, "0"]'), ["robot.orient_quat[3]: must be a finite number, got str '0'"]),
+    ("nan in design.poles", add(FIG7, "design", "poles = [[0.5, 0.0], [0.1, nan], [0.1, 0.2]]"),
+     ["design.poles[1][1]: must be a finite number"]),
+    ("integer beyond float", edit(FIG7, ("v_mm_s = 2.18", f"v_mm_s = {BIG}")),
+     ["process.v_mm_s: must be finite, got an integer of 401 digits"]),
+    ("integer beyond float in an array", add(FIG7, "robot", f"start_mm = [0.0, {BIG}, 0.0]"),
+     ["robot.start_mm[1]: must be a finite number"]),
+    ("string in a number array", add(FIG7, "robot", 'orient_quat = [0.0, 1.0, 0.0, "0"]'),
+     ["robot.orient_quat[3]: must be a finite number, got str '0'"]),
     ("float in an integer array", add(FIG7, "robot", "robconf = [0, 0, 0.5, 0]"), ["robot.robconf: must be integers"]),
     ("nested array for pole", add(FIG7, "design", "poles = [0.5, 0.1, 0.2]"), ["design.poles[0]: must be [re, im]"]),
     ("negative sample period", add(FIG7, "model", "T_s = -0.1"), ["model.T_s: must be > 0, got -0.1"]),
     ("zero depth rate", add(FIG7, "limits", "depth_rate_mm_s = 0.0"), ["limits.depth_rate_mm_s: must be > 0, got 0"]),
-    ("negative plunge speed", add(FIG7, "robot", "plunge_speed_mm_s = -0.5"), ["robot.plunge_speed_mm_s: must be > 0, got -0.5"]),
+    ("negative plunge speed", add(FIG7, "robot", "plunge_speed_mm_s = -0.5"),
+     ["robot.plunge_speed_mm_s: must be > 0, got -0.5"]),
     ("zero step duration", edit(FIG7, (REF, 'kind = "steps"\nlevels_kN = [3.4, 4.0]\ndurations_s = [6.0, 0.0]')),
      ["reference.durations_s[1]: must be > 0, got 0"]),
     ("zero plant seconds", edit(FIG7, ("seconds = 15.0", "seconds = 0")), ["plant.seconds: must be > 0, got 0"]),
@@ -98,34 +107,50 @@ JOB_CASES = [
     ("unpaired complex pole", add(FIG7, "design", "poles = [[0.5, 0.1], [0.2, 0.0], [0.3, 0.0]]"),
      ["design.poles: complex poles must come in conjugate pairs"]),
     ("unstable model", add(FIG7, "model", "a1 = -2.0\na2 = 1.05\n"), ["model: model a(z) is not stable"]),
-    ("b1 too small to divide by", add(FIG7, "model", "b1 = 0.001"), ["model.b1: |b1| v^alpha w^beta = 0.000925 is below 0.0025"]),
-    ("negative DC gain", add(FIG7, "model", "b1 = -0.0122"), ["model: DC gain (b1 + b2) / (1 + a1 + a2) = -0.06097: must be > 0"]),
+    ("b1 too small to divide by", add(FIG7, "model", "b1 = 0.001"),
+     ["model.b1: |b1| v^alpha w^beta = 0.000925 is below 0.0025"]),
+    ("negative DC gain", add(FIG7, "model", "b1 = -0.0122"),
+     ["model: DC gain (b1 + b2) / (1 + a1 + a2) = -0.06097: must be > 0"]),
     ("reference above the force range", edit(FIG7, ("level_kN = 3.7", "level_kN = 5.45")),
-     ["reference.level_kN: 5.45 kN is outside the force range the depth limits allow at v 2.18 mm/s, 1810 rpm: [1.65, 5.4] kN"]),
-    ("step below the force range", edit(FIG7, (REF, 'kind = "steps"\nlevels_kN = [3.4, 1.0]\ndurations_s = [6.0, 6.0]')),
+     ["reference.level_kN: 5.45 kN is outside the force range the depth limits allow at v 2.18 mm/s, 1810 rpm:"
+      " [1.65, 5.4] kN"]),
+    ("step below the force range",
+     edit(FIG7, (REF, 'kind = "steps"\nlevels_kN = [3.4, 1.0]\ndurations_s = [6.0, 6.0]')),
      ["reference.levels_kN[1]: 1 kN is outside the force range"]),
-    ("sinusoid peak above the range", edit(FIG7, (REF, 'kind = "sinusoid"\nmean_kN = 5.0\namplitude_kN = 0.45\nfrequency_Hz = 0.2')),
+    ("sinusoid peak above the range",
+     edit(FIG7, (REF, 'kind = "sinusoid"\nmean_kN = 5.0\namplitude_kN = 0.45\nfrequency_Hz = 0.2')),
      ["reference.amplitude_kN: 5.45 kN is outside the force range"]),
-    ("range at the narrowed depth limits", add(edit(FIG7, ("initial_depth_mm = 4.5", "initial_depth_mm = 4.3")), "limits",
-                                               "depth_max_mm = 4.4\nforce_model_factor = 1.0"),
-     ["reference.level_kN: 3.7 kN is outside the force range", "[2.48, 2.86] kN", "[4.17, 4.4] mm", "force_model_factor 1)"]),
-    ("force_model_factor below 1", add(FIG7, "limits", "force_model_factor = 0.5"), ["limits.force_model_factor: must be >= 1, got 0.5"]),
-    ("sinusoid above Nyquist", edit(FIG7, (REF, 'kind = "sinusoid"\nmean_kN = 3.6\namplitude_kN = 0.4\nfrequency_Hz = 5.0')),
+    ("range at the narrowed depth limits",
+     add(edit(FIG7, ("initial_depth_mm = 4.5", "initial_depth_mm = 4.3")), "limits",
+         "depth_max_mm = 4.4\nforce_model_factor = 1.0"),
+     ["reference.level_kN: 3.7 kN is outside the force range", "[2.48, 2.86] kN", "[4.17, 4.4] mm",
+      "force_model_factor 1)"]),
+    ("force_model_factor below 1", add(FIG7, "limits", "force_model_factor = 0.5"),
+     ["limits.force_model_factor: must be >= 1, got 0.5"]),
+    ("sinusoid above Nyquist",
+     edit(FIG7, (REF, 'kind = "sinusoid"\nmean_kN = 3.6\namplitude_kN = 0.4\nfrequency_Hz = 5.0')),
      ["reference.frequency_Hz: must be below the Nyquist frequency 1 / (2 model.T_s) = 5 Hz, got 5"]),
-    ("phase beyond a turn", edit(FIG7, (REF, 'kind = "triangle"\nmean_kN = 3.6\namplitude_kN = 0.4\nfrequency_Hz = 0.2\nphase_deg = 1e300')),
+    ("phase beyond a turn",
+     edit(FIG7, (REF, 'kind = "triangle"\nmean_kN = 3.6\namplitude_kN = 0.4\nfrequency_Hz = 0.2\nphase_deg = 1e300')),
      ["reference.phase_deg: must be <= 360"]),
     ("exponent overflows v^alpha", add(FIG7, "static", "alpha = 1e30"), ["static.alpha: v^alpha w^beta = inf"]),
-    ("pole spec degenerates", add(FIG7, "design", "zeta = 1e30"), ["design: closed-loop pole 1+0j is not inside the unit circle"]),
+    ("pole spec degenerates", add(FIG7, "design", "zeta = 1e30"),
+     ["design: closed-loop pole 1+0j is not inside the unit circle"]),
     ("beyond float32", add(FIG7, "design", "zeta = 1e300"), ["design.zeta: 1e+300 is beyond the robot's float32 num"]),
-    ("float32 subnormal", add(FIG7, "model", "a2 = 1e-40"), ["model.a2: 1e-40 is below the robot's smallest normal float32 num"]),
+    ("float32 subnormal", add(FIG7, "model", "a2 = 1e-40"),
+     ["model.a2: 1e-40 is below the robot's smallest normal float32 num"]),
     ("plant slope beyond 45 deg", edit(FIG7, ("offset_kN = 0.6", "offset_kN = 0.6\nsurface_slope_mm_per_mm = 1e300")),
      ["plant.surface_slope_mm_per_mm: must be <= 1"]),
-    ("unknown job kind", edit(FIG7, ('[job]\n', '[job]\nkind = "welding"\n')), ["job.kind: must be one of weld, steptest; got 'welding'"]),
+    ("unknown job kind", edit(FIG7, ('[job]\n', '[job]\nkind = "welding"\n')),
+     ["job.kind: must be one of weld, steptest; got 'welding'"]),
     ("steptest zero period", add(STEP1, "steptest", "T_s = 0.0"), ["steptest.T_s: must be > 0, got 0"]),
-    ("steptest depth outside limits", add(STEP1, "limits", "depth_max_mm = 4.6"), ["steptest.depth_levels_mm[2]: 4.716 is outside the depth limits"]),
-    ("steptest section in a weld job", FIG7 + "\n[steptest]\nT_s = 0.1\n", ["steptest: not used by a job of kind 'weld'"]),
+    ("steptest depth outside limits", add(STEP1, "limits", "depth_max_mm = 4.6"),
+     ["steptest.depth_levels_mm[2]: 4.716 is outside the depth limits"]),
+    ("steptest section in a weld job", FIG7 + "\n[steptest]\nT_s = 0.1\n",
+     ["steptest: not used by a job of kind 'weld'"]),
     ("TOML duplicate key", edit(FIG7, ("v_mm_s = 2.18", "v_mm_s = 2.18\nv_mm_s = 2.2")), ["not valid TOML", "line 9"]),
-    ("TOML unterminated string", edit(FIG7, ('name = "fig7_constant"', 'name = "fig7_constant')), ["not valid TOML", "line 3"]),
+    ("TOML unterminated string", edit(FIG7, ('name = "fig7_constant"', 'name = "fig7_constant')),
+     ["not valid TOML", "line 3"]),
 ]
 
 
@@ -174,7 +199,8 @@ def test_bad_job_simulate_creates_no_trace_or_plot(tmp_path):
 def test_job_that_is_a_directory(tmp_path, outdir):
     (tmp_path / "bad.toml").mkdir()
     before = snapshot(outdir)
-    refused(cli("generate", "bad.toml", "--out", outdir, cwd=tmp_path), "fswgen: bad.toml: cannot read", "Is a directory")
+    refused(cli("generate", "bad.toml", "--out", outdir, cwd=tmp_path), "fswgen: bad.toml: cannot read",
+            "Is a directory")
     assert snapshot(outdir) == before
 
 
@@ -200,12 +226,14 @@ def test_negative_seed_refused_before_anything_is_written(tmp_path):
 
 
 def test_preview_out_of_range(tmp_path):
-    refused(cli("simulate", "fig7_constant", "--preview", "99", cwd=tmp_path), "fswgen: --preview: must be in [0, 50], got 99")
+    refused(cli("simulate", "fig7_constant", "--preview", "99", cwd=tmp_path),
+            "fswgen: --preview: must be in [0, 50], got 99")
 
 
 def test_trace_path_that_is_a_directory(tmp_path):
     (tmp_path / "t.csv").mkdir()
-    refused(cli("simulate", "fig7_constant", "--seconds", "1", "--trace", "t.csv", cwd=tmp_path), "fswgen: t.csv: cannot write")
+    refused(cli("simulate", "fig7_constant", "--seconds", "1", "--trace", "t.csv", cwd=tmp_path),
+            "fswgen: t.csv: cannot write")
     assert (tmp_path / "t.csv").is_dir() and not list((tmp_path / "t.csv").iterdir())
     assert [p.name for p in tmp_path.iterdir()] == ["t.csv"]  # no temporary file left behind
 
@@ -278,12 +306,15 @@ def _log_cases(logs):
         ("nan cell", "replay", nan_text.encode(), [f":{nan_line}: column F_raw_kN: not finite: 'nan'"]),
         ("time goes back", "replay", back_text.encode(), [f":{back_line}: t_s does not increase"]),
         ("truncated mid-row", "replay", w[: len(w) // 2].encode(), ["cells, the header has 12"]),
-        ("missing column", "replay", w.replace(",F_hat_kN,", ",Fhat,").encode(), [f":{hw + 1}: missing column 'F_hat_kN'"]),
+        ("missing column", "replay", w.replace(",F_hat_kN,", ",Fhat,").encode(),
+         [f":{hw + 1}: missing column 'F_hat_kN'"]),
         ("duplicate column", "replay", dup.encode(), [f":{hw + 1}: column 'u' appears twice in the header"]),
-        ("control characters in the header", "identify", b"\x00\x01,\x02\n1,2\n", [":1: missing column 'k' (header has '\\x00\\x01,\\x02')"]),
+        ("control characters in the header", "identify", b"\x00\x01,\x02\n1,2\n",
+         [":1: missing column 'k' (header has '\\x00\\x01,\\x02')"]),
         ("too short step test", "identify", "\n".join(s.split("\n")[: _header(s.split("\n")) + 40] + [""]).encode(),
          ["has 39 samples, needs at least 100"]),
-        ("infinite force", "identify", _cell(s, 5, 2, "-inf")[0].encode(), [f":{_cell(s, 5, 2, '-inf')[1]}: column F_raw_kN: not finite"]),
+        ("infinite force", "identify", _cell(s, 5, 2, "-inf")[0].encode(),
+         [f":{_cell(s, 5, 2, '-inf')[1]}: column F_raw_kN: not finite"]),
         ("form feed does not shift line numbers", "replay", nan_text.replace("# job=", "# jo\x0cb=", 1).encode(),
          [f":{nan_line}: column F_raw_kN"]),
         # what Python's float() accepts but the robot never writes, and cells the controller cannot hold
@@ -320,7 +351,10 @@ LOG_CASE_IDS = ["empty file", "comments only, no header", "binary garbage", "hea
 def test_bad_log_refused_with_file_and_line(case, logs, tmp_path):
     (_, command, data, needles), = [c for c in _log_cases(logs) if c[0] == case]
     (tmp_path / "bad.csv").write_bytes(data)
-    args = ["identify", "bad.csv", "--out", "model.toml"] if command == "identify" else ["replay", "bad.csv", "--job", "fig7_constant"]
+    if command == "identify":
+        args = ["identify", "bad.csv", "--out", "model.toml"]
+    else:
+        args = ["replay", "bad.csv", "--job", "fig7_constant"]
     refused(cli(*args, cwd=tmp_path), "fswgen: bad.csv", *needles)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.csv"]  # no model.toml
 
@@ -378,13 +412,17 @@ def test_force_in_newtons_is_warned_about_exit_code_unchanged(logs, tmp_path):
 MAIN_OK = "MODULE M\n  PROC main()\n    TPWrite \"hi\";\n  ENDPROC\nENDMODULE\n"
 
 RAPID_CASES = [
-    ("syntax error", "MODULE M\n  PROC main()\n    TPWrite \"hi\"\n  ENDPROC\nENDMODULE\n".encode(), ["bad.mod:4:3: syntax error"]),
+    ("syntax error", "MODULE M\n  PROC main()\n    TPWrite \"hi\"\n  ENDPROC\nENDMODULE\n".encode(),
+     ["bad.mod:4:3: syntax error"]),
     ("unknown identifier", "MODULE M\n  PROC main()\n    x := 1;\n  ENDPROC\nENDMODULE\n".encode(),
      ["bad.mod:3:5: semantic error: undeclared identifier 'x'"]),
-    ("undeclared signal", "MODULE M\n  VAR num f;\n  PROC main()\n    f := AInput(aiNone);\n  ENDPROC\nENDMODULE\n".encode(),
+    ("undeclared signal",
+     "MODULE M\n  VAR num f;\n  PROC main()\n    f := AInput(aiNone);\n  ENDPROC\nENDMODULE\n".encode(),
      ["bad.mod:4:17: semantic error: undeclared signal 'aiNone'"]),
-    ("no PROC main", MAIN_OK.replace("main", "start").encode(), ["bad.mod:1:1: semantic error: the entry routine 'main' must be a PROC without parameters"]),
-    ("main with a parameter", MAIN_OK.replace("main()", "main(num x)").encode(), ["bad.mod:2:8: semantic error: the entry routine 'main'"]),
+    ("no PROC main", MAIN_OK.replace("main", "start").encode(),
+     ["bad.mod:1:1: semantic error: the entry routine 'main' must be a PROC without parameters"]),
+    ("main with a parameter", MAIN_OK.replace("main()", "main(num x)").encode(),
+     ["bad.mod:2:8: semantic error: the entry routine 'main'"]),
     ("num literal beyond float32", MAIN_OK.replace('TPWrite "hi";', 'TPWrite "x" \\Num:=1E39;').encode(),
      ["bad.mod:3:23: semantic error: number 1E39 is out of the num range"]),
     ("binary bytes (not UTF-8)", b"\x00\xff\xfeMODULE\x80\n", ["bad.mod:1:1: syntax error"]),
@@ -402,7 +440,8 @@ def test_bad_rapid_run_refused(data, needles, tmp_path):
 @pytest.mark.parametrize("data,needles", [c[1:] for c in RAPID_CASES[:4]], ids=[c[0] for c in RAPID_CASES[:4]])
 def test_bad_rapid_verify_refused(data, needles, tmp_path):
     (tmp_path / "bad.mod").write_bytes(data)
-    if b"PROC main" not in data:  # verify starts main or the job's entry routine (a module may be loaded beside the cell's main)
+    # verify starts main or the job's entry routine (a module may be loaded beside the cell's main)
+    if b"PROC main" not in data:
         needles = ["bad.mod: neither PROC main nor the job's entry routine FswWeld_fig7_constant"]
     refused(cli("verify", "bad.mod", "--job", "fig7_constant", cwd=tmp_path), "fswgen: ", *needles)
 
@@ -410,7 +449,10 @@ def test_bad_rapid_verify_refused(data, needles, tmp_path):
 @pytest.mark.parametrize("command", ["run", "verify"])
 def test_rapid_missing_or_a_directory(command, tmp_path):
     # run reads through fswgen.files.read_input_text, whose wording is lower case
-    missing, directory = ("no such file", "a directory, not a file") if command == "run" else ("No such file", "Is a directory")
+    if command == "run":
+        missing, directory = "no such file", "a directory, not a file"
+    else:
+        missing, directory = "No such file", "Is a directory"
     refused(cli(command, "none.mod", cwd=tmp_path), "fswgen: none.mod: cannot read", missing)
     (tmp_path / "d.mod").mkdir()
     refused(cli(command, "d.mod", cwd=tmp_path), "fswgen: d.mod: cannot read", directory)
@@ -424,7 +466,8 @@ def test_run_files_folder_that_is_a_file(tmp_path):
 
 
 def test_verify_module_stopping_on_an_error_fails_exit_1(tmp_path):
-    (tmp_path / "div.mod").write_text("MODULE M\n  VAR num x := 0;\n  PROC main()\n    x := 1 / x;\n  ENDPROC\nENDMODULE\n")
+    (tmp_path / "div.mod").write_text(
+        "MODULE M\n  VAR num x := 0;\n  PROC main()\n    x := 1 / x;\n  ENDPROC\nENDMODULE\n")
     r = cli("verify", "div.mod", "--job", "fig7_constant", cwd=tmp_path)
     assert r.returncode == 1 and "Traceback" not in r.stderr
     assert "FAIL div.mod: the module stopped: div.mod:4: ERR_DIVZERO" in r.stdout

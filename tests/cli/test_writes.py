@@ -65,7 +65,8 @@ def _under_dev(p) -> bool:
 @pytest.fixture
 def dev_guard(monkeypatch):
     """Whatever the code under test does, nothing under /dev is created, replaced, removed or opened for writing."""
-    real_replace, real_rename, real_unlink, real_open, real_mkstemp = os.replace, os.rename, os.unlink, os.open, tempfile.mkstemp
+    real_replace, real_rename, real_unlink = os.replace, os.rename, os.unlink
+    real_open, real_mkstemp = os.open, tempfile.mkstemp
     real_builtin_open = builtins.open
     writes = os.O_WRONLY | os.O_RDWR | os.O_CREAT | os.O_TRUNC | os.O_APPEND
 

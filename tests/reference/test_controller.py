@@ -171,7 +171,7 @@ class Float32Step:
         return x
 
     def step(self, ai, k):
-        p, nd, pv = self.p, self.p.nd, self.p.preview_samples
+        nd, pv = self.p.nd, self.p.preview_samples
         y = self.SCALE * F32(ai) + self.OFFSET
         if k == 0:
             self.f_hat, self.P = y, self.P0
@@ -184,7 +184,8 @@ class Float32Step:
         # reference values straight from the signal (k < 0 reads as k = 0)
         r_next, r0, r1, r2 = self.r(k + 1 + pv), self.r(k + pv), self.r(k + pv - 1), self.r(k + pv - 2)
         u = self.u
-        e1 = ((-self.A1 * self.e1[0] - self.A2 * self.e1[1]) + self.KB1 * (u[0] - u[nd])) + self.KB2 * (u[1] - u[nd + 1])
+        e1 = (((-self.A1 * self.e1[0] - self.A2 * self.e1[1]) + self.KB1 * (u[0] - u[nd]))
+              + self.KB2 * (u[1] - u[nd + 1]))
         e = (r0 - f) - e1
         ff = ((r_next + self.AM1 * r0) + self.A2MA1 * r1) - self.A2 * r2
         fb = (self.G1 * e + self.G2 * self.e[0]) + self.G3 * self.e[1]
@@ -342,7 +343,8 @@ def test_depth_within_limits_and_rate_and_anti_windup(precision, scenario):
     limited = col(samples, "limited")
     if precision == "float32":
         q = lambda x: float(F32(x))  # noqa: E731
-        # the limits become float32 literals rounded inward (a limit the robot rounds outward could be crossed): within one ulp, never outside
+        # the limits become float32 literals rounded inward (a limit the robot rounds outward could be crossed):
+        # within one ulp, never outside
         lo, hi = f32_up(params.depth_min_mm), f32_down(params.depth_max_mm)
         d_start = q(params.initial_depth_mm)
         assert params.depth_min_mm <= lo <= params.depth_min_mm + ULP32_AT_4P8

@@ -123,12 +123,15 @@ from dataclasses import replace  # noqa: E402
 from fswgen.job import JOBS_DIR, JobError, load_job, validate  # noqa: E402
 
 
+PAIRS = (("fig7_constant", "fig7_robust"), ("fig8_steps", "fig8_robust"), ("fig9_sine", "fig9_robust"))
+
+
 def _raw(name):
     return tomllib.loads((JOBS_DIR / f"{name}.toml").read_text())
 
 
 def test_robust_jobs_get_the_review_gains_and_paper_jobs_keep_theirs():
-    for paper_job, robust_job in (("fig7_constant", "fig7_robust"), ("fig8_steps", "fig8_robust"), ("fig9_sine", "fig9_robust")):
+    for paper_job, robust_job in PAIRS:
         g = load_job(paper_job).design().gains
         assert (sig(g.g1, 2), sig(g.g2, 4), sig(g.g3, 3)) == (paper.GAINS["g1"], paper.GAINS["g2"], paper.GAINS["g3"])
         r = load_job(robust_job).design().gains
@@ -138,7 +141,7 @@ def test_robust_jobs_get_the_review_gains_and_paper_jobs_keep_theirs():
 
 
 def test_robust_job_differs_from_its_paper_job_only_in_the_design():
-    for paper_job, robust_job in (("fig7_constant", "fig7_robust"), ("fig8_steps", "fig8_robust"), ("fig9_sine", "fig9_robust")):
+    for paper_job, robust_job in PAIRS:
         a, b = _raw(paper_job), _raw(robust_job)
         assert b.pop("design") == {"method": "robust"}
         for s in (a, b):
@@ -171,8 +174,9 @@ def test_robust_method_without_run1_is_faster():
 def test_every_weld_module_states_the_robust_verdict():
     from fswgen.codegen.render import render
 
-    for name, worst, verdict in (("fig7_constant", "1.2421 (run 5, nd 4, filtered)", "26 unstable, 37 above 0.97: FAIL"),
-                                 ("fig9_robust", "0.9604 (run 1, nd 6, raw)", "0 unstable, 0 above 0.97: ok")):
+    for name, worst, verdict in (
+            ("fig7_constant", "1.2421 (run 5, nd 4, filtered)", "26 unstable, 37 above 0.97: FAIL"),
+            ("fig9_robust", "0.9604 (run 1, nd 6, raw)", "0 unstable, 0 above 0.97: ok")):
         text = render(load_job(name))
         head = text[: text.index("CONST num")]
         assert f"worst rho {worst}" in head and verdict in head
@@ -192,7 +196,7 @@ def test_robust_module_byte_identical_across_processes():
     assert len(outs) == 1
 
 
-# ------------------------------------------------------------------ what robustness costs (the robustness review's table)
+# ------------------------------------------------------------------ what robustness costs (the review's table)
 def _sim(job, seed, preview=0, **plant):
     from fswgen.reference.simulate import closed_loop, trace_metrics
 
@@ -213,7 +217,8 @@ def test_fig9_mae_with_preview_5_over_seeds_0_to_9():
 
 
 def test_fig8_settling_noise_free_steps_held_15_s():
-    # the review's figures: settling 4.1 s vs 6.1 s (2 % band, from each step, noise-free, fig8's gain 1.1, each step held 15 s)
+    # the review's figures: settling 4.1 s vs 6.1 s (2 % band, from each step, noise-free, fig8's gain 1.1,
+    # each step held 15 s)
     from fswgen.reference.tracking_controller import Controller
     from fswgen.reference.metrics import step_metrics
     from fswgen.reference.plant import Plant

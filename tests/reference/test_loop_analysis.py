@@ -1,6 +1,7 @@
 """reference/loop_analysis.py against independent computations: a state-space matrix built by running one
-sample of fswgen.reference.tracking_controller.Controller and fswgen.reference.plant.Plant on unit vectors, a dense frequency sweep
-of L from the review's closed form, python-control, and the figures of the robustness review (docs/design.md)."""
+sample of fswgen.reference.tracking_controller.Controller and fswgen.reference.plant.Plant on unit vectors, a
+dense frequency sweep of L from the review's closed form, python-control, and the figures of the robustness
+review (docs/design.md)."""
 
 from __future__ import annotations
 
