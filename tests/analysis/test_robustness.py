@@ -77,8 +77,8 @@ def test_markdown_table(rep):
 
 
 def test_linear_unstable_set_is_the_nonlinear_one(rep):
-    # issue 10: the cases whose exact linear loop has rho >= 1 are exactly the ones the nonlinear closed loop
-    # (limits, anti-windup, filter start-up) does not settle in: 26 for the paper's gains
+    # the robustness review's finding: the cases whose exact linear loop has rho >= 1 are exactly the ones the
+    # nonlinear closed loop (limits, anti-windup, filter start-up) does not settle in: 26 for the paper's gains
     lin = {(c["plant"], c["nd_plant"], c["hypothesis"]) for c in rep["cases"] if c["linear_rho"] >= 1.0}
     nonlin = {(c["plant"], c["nd_plant"], c["hypothesis"]) for c in rep["cases"] if not c["stable"]}
     assert lin == nonlin and len(lin) == 26 == rep["linear_unstable"]
@@ -87,7 +87,7 @@ def test_linear_unstable_set_is_the_nonlinear_one(rep):
 def test_robust_job_settles_on_every_case():
     rep = robustness("fig7_robust")
     assert rep["unstable"] == 0 and rep["linear_unstable"] == 0
-    assert round(rep["linear_worst_rho"], 4) == 0.9604  # issue 10: run 1, nd 6, raw
+    assert round(rep["linear_worst_rho"], 4) == 0.9604  # the review's worst case: run 1, nd 6, raw
     # the review's C.4: max overshoot 19 %, max noise std 54 N (both run 1, nd 6, raw)
     assert max(c["overshoot_pct"] for c in rep["cases"]) == pytest.approx(19, abs=1.5)
     assert max(c["noise_std_N"] for c in rep["cases"]) == pytest.approx(54, abs=3)
@@ -114,10 +114,12 @@ def test_design_robust_json_keys(capsys):
     d = json.loads(out)
     assert rc == 1
     assert len(d["robust"]["cases"]) == 66 and set(d["robust"]["cases"][0]) == {"plant", "nd", "hypothesis", "rho"}
-    assert d["robust"]["worst"] == {"plant": "run 5", "nd": 4, "hypothesis": "filtered", "rho": pytest.approx(1.2421, abs=5e-5)}
+    assert d["robust"]["worst"] == {"plant": "run 5", "nd": 4, "hypothesis": "filtered",
+                                    "rho": pytest.approx(1.2421, abs=5e-5)}
     assert d["robust"]["unstable"] == 26 and d["robust"]["rho_max"] == 0.97
     for hyp in ("filtered", "raw"):
-        assert {"gain_margin", "phase_margin_deg", "delay_margin_s", "delay_margin_samples", "ms"} <= set(d["margins"][hyp])
+        assert {"gain_margin", "phase_margin_deg", "delay_margin_s", "delay_margin_samples", "ms"} <= set(
+            d["margins"][hyp])
     sg = d["suggested"]
     assert (sg["tau_s"], sg["wn_rad_s"], sg["zeta"]) == (1.5, 8.0, 1.0) and len(sg["gains"]) == 3
     assert sg["worst_rho"] == pytest.approx(0.9604, abs=5e-5)
@@ -131,7 +133,8 @@ def test_design_robust_shipped_robust_job_passes(capsys):
 
 
 def test_design_robust_options(capsys):
-    rc, out, _ = _design(capsys, "fig7_robust", "--robust", "--json", "--exclude", "run1=b1 < 0 against run 5 at the same v, w",
+    rc, out, _ = _design(capsys, "fig7_robust", "--robust", "--json",
+                         "--exclude", "run1=b1 < 0 against run 5 at the same v, w",
                          "--gain-factor", "1.5", "--rho-max", "0.985")
     d = json.loads(out)
     assert rc == 0 and len(d["robust"]["cases"]) == 10 * 3 * 3 * 2
@@ -161,14 +164,14 @@ def test_design_refuses_steptest_job(capsys):
     assert rc == 2 and "job.kind" in err
 
 
-def test_cli_json_fast(capsys):
-    import time
-
-    t = time.perf_counter()
+def test_cli_json_holds_every_case(capsys, rep):
+    # its speed is measured by benchmarks/robustness.py, not asserted here
     assert main(["robustness", "--json"]) == 0
-    assert time.perf_counter() - t < 10
     data = json.loads(capsys.readouterr().out)
-    assert {"stable", "overshoot_pct", "settling_time_s", "steady_state_error_kN", "noise_std_N"} <= set(data["cases"][0])
+    assert len(data["cases"]) == len(rep["cases"]) == 66
+    for case in data["cases"]:
+        assert {"stable", "overshoot_pct", "settling_time_s", "steady_state_error_kN", "noise_std_N"} <= set(case)
+    assert sum(not c["stable"] for c in data["cases"]) == rep["unstable"] > 0
 
 
 def test_refuses_steptest_job(capsys):
