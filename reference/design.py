@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fswgen.reference.model import DynamicModel
+from fswgen.reference.input_error import InputError
 
 
 @dataclass(frozen=True)
@@ -66,7 +67,7 @@ class Design:
         return _match_error(self.desired_poles, self.achieved_poles)
 
 
-class DesignError(ValueError):
+class DesignError(InputError):
     """A pole specification or model the controller cannot be designed for."""
 
 
@@ -123,7 +124,8 @@ def check_model(model: DynamicModel) -> None:
     if model.b1 == 0.0:
         raise DesignError("model b1 is zero: eq. 27 divides by b1")
     if abs(model.b2 / model.b1) >= 1.0:
-        raise DesignError(f"model zero -b2/b1 = {-model.b2 / model.b1:.4g} is outside the unit circle: eq. 27 would cancel it")
+        raise DesignError(f"model zero -b2/b1 = {-model.b2 / model.b1:.4g} is outside the unit circle:"
+                          " eq. 27 would cancel it")
 
 
 def closed_loop_poles_control(model: DynamicModel, gains: Gains) -> np.ndarray:

@@ -15,6 +15,7 @@ from fswgen.job import Job, JobError
 from fswgen.job.checks import check_log_file
 from fswgen.rapid_format import MAX_STRING, TARGETS, RapidFormatError, check_identifier, rapid_num, rapid_string
 from fswgen.reference import module_contract as contract
+from fswgen.reference.module_contract import CORR_TOL_MM
 from fswgen.reference import reference_signals as refs
 
 
@@ -151,11 +152,6 @@ def cell_context(job: Job, ctx: dict) -> None:
     columns = job.module_kind.log_columns
     ctx["log_header"] = _string_chunks(contract.LOG_SEPARATOR.join(columns))
     ctx["log_writes"] = log_writes(columns)
-
-
-#: the path-correction guard's tolerance, mm: above the float32 rounding an incremental robot's sum
-#: of corrections gathers over a weld, far below any depth that matters (fault 4)
-CORR_TOL_MM = 0.001
 
 
 def checked_string(job: Job, key: str, text: str) -> str:

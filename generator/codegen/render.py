@@ -18,16 +18,14 @@ from __future__ import annotations
 
 import jinja2
 
-from fswgen.codegen.context import CORR_TOL_MM, RenderError, job_label, log_writes
+from fswgen.codegen.context import RenderError, job_label, log_writes
 from fswgen.job import Job, JobError
-from fswgen.job.job import TRAVERSE_SEGMENT_S
 from fswgen.project import templates_dir
 from fswgen.rapid_format import DuplicateNameError, RapidFormatError, rapid_num, rapid_string, scan_identifiers
 from fswgen.reference import module_contract as contract
 
-#: the names verification and the tests import from here (CORR_TOL_MM, TRAVERSE_SEGMENT_S: the module's guard
-#: tolerance and longest traverse segment; RenderError; job_label; log_writes)
-__all__ = ["CORR_TOL_MM", "TRAVERSE_SEGMENT_S", "RenderError", "environment", "job_label", "log_writes", "render"]
+#: what codegen.generate and the tests import from here (RenderError, job_label, log_writes: fswgen.codegen.context)
+__all__ = ["RenderError", "environment", "job_label", "log_writes", "render"]
 
 _ENV: jinja2.Environment | None = None
 

@@ -17,17 +17,12 @@ from typing import Any
 from fswgen.job.kind_registry import module_kind
 from fswgen.job.schema import JobError, shown_job_path
 from fswgen.reference import module_contract as contract
+from fswgen.reference.module_contract import TRAVERSE_SEGMENT_S
 from fswgen.reference.design import Design, DesignError, PoleSpec, design
 from fswgen.reference.model import DynamicModel, StaticModel
 
 #: [plant] keys that set up a run rather than the simulated process (Job.plant_config leaves them out)
 _PLANT_RUN_KEYS = ("seconds", "seed", "hypothesis")
-
-#: the longest a traverse segment lasts, s. Whether ClearPath in the guard's TRAP ends the interrupted
-#: MoveL or lets it resume toward its target after StartMove is not documented (docs/robot.md); the
-#: entry routine tests the fault between segments, so under either reading the tool leaves the weld
-#: path within one segment of the fault.
-TRAVERSE_SEGMENT_S = 1.0
 
 
 @dataclass(frozen=True)

@@ -97,7 +97,6 @@ class ModuleKind:
         raise NotImplementedError
 
     def verify_stages(self):
-        """The verification of a module of this kind (fswgen.verification): today the function verify's single
-        dispatch calls with (program, job, report, seed); the stages of that function once verification is a
-        list of stage objects."""
+        """The stages fswgen verify runs on a module of this kind, in order (a
+        fswgen.verification.stages.StageList: each stage a name, what passing it proves, and its check)."""
         raise NotImplementedError

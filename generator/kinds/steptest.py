@@ -131,7 +131,7 @@ class StepTest(ModuleKind):
         """The log rows (log_columns) of fswgen.reference.steptest on the job's plant for n samples: the depth
         schedule in float32 through the robot's path correction, the guards ending it with the depth held
         (the module is float32 only: precision must be float32)."""
-        from fswgen.codegen.context import CORR_TOL_MM
+        from fswgen.reference.module_contract import CORR_TOL_MM
         from fswgen.reference.steptest import run_steptest
 
         if precision != "float32":
@@ -142,6 +142,6 @@ class StepTest(ModuleKind):
         return [tuple(getattr(r, c) for c in self.log_columns) for r in run.rows]
 
     def verify_stages(self):
-        from fswgen.verification.verify import _verify_steptest
+        from fswgen.verification.stages import STEPTEST_STAGES
 
-        return _verify_steptest
+        return STEPTEST_STAGES

@@ -103,7 +103,7 @@ class Weld(ModuleKind):
     def reference_model(self, job, n: int, seed: int | None = None, precision: str = "float32") -> list[tuple]:
         """The log rows (log_columns) of the closed loop of eqs. 1-5, 23, 27 on the job's plant for n samples;
         in float32 through the robot's path correction as the module writes it, CorrRead check included."""
-        from fswgen.codegen.context import CORR_TOL_MM
+        from fswgen.reference.module_contract import CORR_TOL_MM
         from fswgen.reference.cell import Actuator
         from fswgen.reference.simulate import run_samples
 
@@ -112,6 +112,6 @@ class Weld(ModuleKind):
         return [tuple(getattr(s, c) for c in self.log_columns) for s in samples]
 
     def verify_stages(self):
-        from fswgen.verification.verify import _verify_weld
+        from fswgen.verification.stages import WELD_STAGES
 
-        return _verify_weld
+        return WELD_STAGES

@@ -28,6 +28,7 @@ from pathlib import Path
 
 from fswgen.files import InputFileError, read_input_bytes
 from fswgen.job import JobError, load_job
+from fswgen.reference.input_error import InputError
 
 WORKTREE = None  # --head default: the working tree
 GIT_TIMEOUT_S = 60
@@ -54,7 +55,7 @@ GATE_KEYS = ("robust", "verify", "limits", "max_increase_pct")
 ROBUST_GATES = ("off", "pass", "no-worse")
 
 
-class ReviewError(ValueError):
+class ReviewError(InputError):
     """Bad input to review (exit 2); str() is the one-line message."""
 
 
@@ -85,7 +86,8 @@ def load_gates(pyproject: Path | None, shown: str = "pyproject.toml") -> Gates:
             raise ReviewError(f"{shown}: {where}.{key}: unknown key (known: {', '.join(GATE_KEYS)})")
     if "robust" in table:
         if table["robust"] not in ROBUST_GATES:
-            raise ReviewError(f"{shown}: {where}.robust: must be one of {', '.join(ROBUST_GATES)}; got {table['robust']!r}")
+            raise ReviewError(f"{shown}: {where}.robust: must be one of {', '.join(ROBUST_GATES)};"
+                              f" got {table['robust']!r}")
         gates.robust = table["robust"]
     if "verify" in table:
         if not isinstance(table["verify"], bool):
@@ -97,7 +99,8 @@ def load_gates(pyproject: Path | None, shown: str = "pyproject.toml") -> Gates:
             raise ReviewError(f"{shown}: {where}.{key}: must be a table of metric = number")
         for metric, bound in sub.items():
             if metric not in METRIC_LABELS:
-                raise ReviewError(f"{shown}: {where}.{key}.{metric}: unknown metric (known: {', '.join(METRIC_LABELS)})")
+                raise ReviewError(f"{shown}: {where}.{key}.{metric}: unknown metric"
+                                  f" (known: {', '.join(METRIC_LABELS)})")
             if isinstance(bound, bool) or not isinstance(bound, (int, float)) or not math.isfinite(bound) or bound < 0:
                 raise ReviewError(f"{shown}: {where}.{key}.{metric}: must be a number >= 0, got {bound!r}")
         setattr(gates, key, {m: float(b) for m, b in sub.items()})
@@ -277,6 +280,7 @@ class Side:
 def evaluate(root: Path, path: str, where: str, committed: str | None, full: bool = True) -> Side:
     """Load, render, design and simulate a job inside `root` (its revision's files); only load unless full."""
     from fswgen.codegen.render import render
+    from fswgen.verification.stages import closes_the_loop
 
     side = Side(path, committed=committed)
     with _cwd(root):
@@ -285,7 +289,7 @@ def evaluate(root: Path, path: str, where: str, committed: str | None, full: boo
             side.job = job
             if full:
                 side.module = render(job)
-            if full and job.kind == "weld":
+            if full and closes_the_loop(job):  # a design to show and a loop to simulate
                 side.design = design_summary(job)
                 side.metrics, side.trace = behaviour(job)
         except JobError as exc:
@@ -435,7 +439,13 @@ def compare(name: str, old: Side | None, new: Side | None, gates: Gates, verify:
         diff = module_diff(old.committed, new.committed, name)
     notes = []
     if new and new.module and new.committed is not None and new.committed != new.module:
-        notes.append("the committed module is not what this job generates (stale or edited): run fswgen generate")
+        from fswgen.verification.oracle import text_difference
+
+        # the same comparison as verify's generated-text stage (the committed text was read as latin-1)
+        where = text_difference(new.committed.encode("latin-1"), new.module)
+        at = f"; first difference at line {where.line}" if where is not None else ""
+        notes.append(f"the committed module is not what this job generates (stale or edited{at}):"
+                     " run fswgen generate")
     mb = old.metrics if old else None
     ma = new.metrics if new else None
     entry = {
@@ -669,7 +679,8 @@ def markdown(rep: dict) -> str:
             out += ["", f"| simulated behaviour (seed {seed}) | before | after | change |", "|---|---|---|---|"]
             out += [f"| {_md(n)} | {b} | {a} | {c} |" for n, b, a, c in rows]
         if e["verify"]:
-            out += ["", f"verify (the new module): {e['verify']}" + ("" if e["verify"] == "ok" else f": {_md(e['verify_text'])}")]
+            why = "" if e["verify"] == "ok" else f": {_md(e['verify_text'])}"
+            out += ["", f"verify (the new module): {e['verify']}{why}"]
         diff = e["module_diff"]
         if diff:
             shown = diff[:DIFF_LINES_SHOWN]

@@ -2,13 +2,14 @@
 from __future__ import annotations
 
 from . import abb_names as _abb
+from ..input_error import InputError
 
 
 class RapidError(Exception):
     """Base of every error this package reports; str() is always one line."""
 
 
-class RapidSyntaxError(RapidError):
+class RapidSyntaxError(RapidError, InputError):
     """Load-time error: the text is not RAPID. str(): ``FILE:LINE:COL: syntax error: ...``."""
 
     kind = "syntax error"
@@ -55,7 +56,7 @@ ERR_NAMES = [
 ERRNUM = {name: float(1000 + i) for i, name in enumerate(ERR_NAMES)}
 # ABB's other errnums (abb_names.ERRNUMS): constants a program may compare ERRNO with (or RAISE);
 # the interpreter itself never raises them.
-for _i, (_name, _) in enumerate(sorted(_abb.ERRNUMS.values())):
+for _i, _name in enumerate(sorted(_abb.ERRNUMS.values())):
     ERRNUM.setdefault(_name.upper(), float(2000 + _i))
 ERRNAME = {v: k for k, v in ERRNUM.items()}
 

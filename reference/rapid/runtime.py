@@ -11,6 +11,7 @@ promotion rules with Python floats differ between numpy 1.x and 2.x).
 from __future__ import annotations
 
 import math
+import re
 import struct
 from decimal import ROUND_DOWN, ROUND_HALF_UP, Context, Decimal
 
@@ -456,6 +457,46 @@ def b_dim(a, d):
     return float(len(x))
 
 
+_NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+
+
+def parse_num(text: str, dnum: bool = False):
+    """The value of a number written as a RAPID literal (spaces around it allowed), rounded to
+    float32 unless dnum; None if the text is not a number or the value is out of range."""
+    s = text.strip()
+    if not _NUMBER.match(s):
+        return None
+    v = float(s)
+    if not dnum:
+        try:
+            v = f32(v)
+        except OverflowError:
+            return None
+    return v if math.isfinite(v) else None
+
+
+def byte_value(v: float, what: str) -> int:
+    """A byte 0..255 given as a num; ERR_ARGVALERR for anything else."""
+    if not 0 <= v <= 255 or v != int(v):   # NaN and inf fail the range test
+        raise run_error("ERR_ARGVALERR", f"{what} = {v:g} is not a byte 0..255")
+    return int(v)
+
+
+def fmt_optional(num, bool_, pos, orient, dnum) -> str:
+    """The text of TPWrite's / Write's optional value (\\Num, \\Bool, \\Pos, \\Orient, \\Dnum)."""
+    if num is not ABSENT:
+        return fmt_num(num)
+    if bool_ is not ABSENT:
+        return "TRUE" if bool_ else "FALSE"
+    if pos is not ABSENT:
+        return fmt_value(pos)
+    if orient is not ABSENT:
+        return fmt_value(orient)
+    if dnum is not ABSENT:
+        return fmt_dnum(dnum)
+    return ""
+
+
 def rerr(n):
     """RAISE n: a user error number or an ERR_* constant."""
     return RapidRunError(float(n), "raised by RAISE")
@@ -511,7 +552,8 @@ BASE_NS = {
     "_RapidRunError": RapidRunError, "_intval": intval, "_syserr": sys_error, "_GOTO": GotoJump,
     "_b_abs": b_abs, "_b_sqrt": b_sqrt, "_b_exp": b_exp, "_b_pow": b_pow, "_b_sin": b_sin,
     "_b_cos": b_cos, "_b_tan": b_tan, "_b_asin": b_asin, "_b_acos": b_acos, "_b_atan": b_atan,
-    "_b_atan2": b_atan2, "_b_min": b_min, "_b_max": b_max, "_b_numtostr": b_numtostr, "_b_numtostr_k": b_numtostr_k, "_catn": catn,
+    "_b_atan2": b_atan2, "_b_min": b_min, "_b_max": b_max, "_b_numtostr": b_numtostr,
+    "_b_numtostr_k": b_numtostr_k, "_catn": catn,
     "_b_round": b_round, "_b_trunc": b_trunc, "_b_roundd": b_roundd, "_b_valtostr": b_valtostr,
     "_b_strlen": b_strlen, "_b_strpart": b_strpart, "_b_offs": b_offs, "_b_dim": b_dim,
     "_fmt_num": fmt_num, "_fmt_dnum": fmt_dnum, "_fmt_value": fmt_value,

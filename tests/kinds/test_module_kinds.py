@@ -13,7 +13,7 @@ import pytest
 from fswgen.codegen.render import render
 from fswgen.job import JOBS_DIR, SCHEMA, JobError, kind_names, load_job, module_kinds, validate
 from fswgen.job import envelope
-from fswgen.job.job import TRAVERSE_SEGMENT_S
+from fswgen.reference.module_contract import TRAVERSE_SEGMENT_S
 from fswgen.project import templates_dir
 from fswgen.reference import module_contract as contract
 from fswgen.reference.f32 import f32
@@ -119,10 +119,14 @@ def test_the_weld_reference_model_in_float64_follows_the_float32_one():
     assert [a[d] for a in f32_rows] != [b[d] for b in f64_rows]  # and yet two precisions
 
 
-def test_verify_stages_is_each_kinds_own_verification():
-    weld, step = (load_job(n).module_kind for n in (WELD, STEP))
-    assert callable(weld.verify_stages()) and callable(step.verify_stages())
-    assert weld.verify_stages() is not step.verify_stages()
+def test_verify_stages_are_the_kinds_own_and_verify_runs_them():
+    from fswgen.verification.stages import stages_for
+
+    for name in (WELD, STEP):
+        job = load_job(name)
+        stages = job.module_kind.verify_stages()
+        assert stages.kind == job.kind and stages is stages_for(job)
+        assert stages.closes_the_loop == job.module_kind.force_controller
 
 
 @pytest.mark.parametrize("end_x, want", [(200.0, 92), (2.18, 1), (2.19, 2), (4.36, 2)])

@@ -1,5 +1,5 @@
 """The virtual robot's joints (CJointT, CRobT, CalcRobT, CalcJointT, MoveAbsJ), MoveC, SearchL and
-the event log (ErrWrite, ErrLog, SkipWarn) of issue 13 (DESIGN.md, "Library")."""
+the event log (ErrWrite, ErrLog, SkipWarn) (DESIGN.md, "Library")."""
 from __future__ import annotations
 
 import math
@@ -9,13 +9,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fswgen.reference.rapid import Hooks, RapidRuntimeError
-from fswgen.reference.rapid import lib_controller as LC
+from fswgen.reference.rapid import lib_motion as LC
 from fswgen.reference.rapid import lib_pose as P
 from fswgen.reference.rapid.runtime import f32
 
 EXT = "[9E9,9E9,9E9,9E9,9E9,9E9]"
 TOOL = "PERS tooldata tPen := [TRUE, [[0, 0, 100], [0.707107, 0, 0.707107, 0]], [1, [0, 0, 1], [1, 0, 0, 0], 0, 0, 0]];"
-WOBJ = "PERS wobjdata wTable := [FALSE, TRUE, \"\", [[500, 0, 200], [0.707107, 0, 0, 0.707107]], [[0, 0, 0], [1, 0, 0, 0]]];"
+WOBJ = ("PERS wobjdata wTable := [FALSE, TRUE, \"\", [[500, 0, 200], [0.707107, 0, 0, 0.707107]],"
+        " [[0, 0, 0], [1, 0, 0, 0]]];")
 
 
 def rt(x, y, z, q="[1,0,0,0]"):
@@ -85,8 +86,8 @@ def test_calcjointt_inverts_calcrobt(xyz, a4, a5, a6):
     wobj = [False, True, "", [[500.0, 0.0, 200.0], [f32(c) for c in P.q_zyx(90, 0, 0)]],
             [[0.0, 10.0, 0.0], [1.0, 0.0, 0.0, 0.0]]]
     jt = [xyz + [a4, a5, a6], [9e9] * 6]
-    r = LC.LibControllerMixin._b_calcrobt(jt, tool, wobj)
-    back = LC.LibControllerMixin._b_calcjointt(r, tool, wobj)[0]
+    r = LC.MotionMixin._b_calcrobt(jt, tool, wobj)
+    back = LC.MotionMixin._b_calcjointt(r, tool, wobj)[0]
     assert back[:3] == pytest.approx(xyz, abs=0.05)
     assert back[3:] == pytest.approx([a4, a5, a6], abs=0.01)
 
@@ -299,7 +300,8 @@ def test_fswgen_run_shows_the_event_log_of_a_run_an_error_stopped(tmp_path):
     from cli_run import fswgen
 
     (tmp_path / "ev.mod").write_text('MODULE E\nVAR num zero := 0;\nPROC main()\n  WaitTime 0.25;\n'
-                                     '  ErrWrite \\I, "Before", "the division";\n  zero := 1 / zero;\nENDPROC\nENDMODULE\n')
+                                     '  ErrWrite \\I, "Before", "the division";\n  zero := 1 / zero;\n'
+                                     'ENDPROC\nENDMODULE\n')
     r = fswgen("run", "ev.mod", cwd=tmp_path)
     assert r.returncode == 1, r.stderr
     lines = r.stderr.splitlines()
@@ -350,8 +352,8 @@ def test_circle_and_joint_functions_give_only_rapid_errors(v):
     except RapidRunError:
         pass
     tool = [True, [v[0:3], [1.0, 0.0, 0.0, 0.0]], None]
-    for call in (lambda: LC.LibControllerMixin._b_calcrobt([v[0:6], [9e9] * 6], tool, LC.RT.ABSENT),
-                 lambda: LC.LibControllerMixin._b_calcjointt([v[0:3], v[3:7], [0.0] * 4, [9e9] * 6], tool,
+    for call in (lambda: LC.MotionMixin._b_calcrobt([v[0:6], [9e9] * 6], tool, LC.RT.ABSENT),
+                 lambda: LC.MotionMixin._b_calcjointt([v[0:3], v[3:7], [0.0] * 4, [9e9] * 6], tool,
                                                              LC.RT.ABSENT)):
         try:
             call()
