@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from fswgen.job import JobError, load_job
+from fswgen.job import load_job
 from fswgen.analysis.logs import LogError, read_log
 from fswgen.reference import module_contract as contract
 from fswgen.reference.module_contract import LOG_DECIMALS, PROVENANCE_KEYS
@@ -99,7 +99,8 @@ def read_weld_log(path):
     k = log.column("k")
     for i, ki in enumerate(k):
         if ki != i:
-            raise LogError(log.path, log.line_numbers[i], f"k is {ki:g}, expected {i} (replay needs every sample from k = 0)")
+            raise LogError(log.path, log.line_numbers[i],
+                           f"k is {ki:g}, expected {i} (replay needs every sample from k = 0)")
     return log
 
 
@@ -124,8 +125,7 @@ def provenance_problem(prov: dict) -> str | None:
 def replay(log_path, job_path, *, ignore_provenance: bool = False) -> dict:
     log = read_weld_log(log_path)
     job = load_job(job_path)
-    if job.kind != "weld":
-        raise JobError(job.path, "job.kind", f"replay needs a weld job, got {job.kind!r}")
+    job.require_force_controller("replay")
     params = job.controller_params()
     reference = job.reference_signal()
     compared = [c for c in WELD_COLUMNS if c in log.columns and c not in NOT_COMPARED]

@@ -170,14 +170,14 @@ def cmd_run(args) -> int:
     if args.trace and run is not None:
         _write_run_trace(Path(args.trace), run)
     if args.plot:
-        if job is not None and job.kind == "weld" and job.log_file in result.files:
+        if job is not None and job.module_kind.force_controller and job.log_file in result.files:
             _plot_log(result, job, Path(args.plot), path)
         else:
             print("fswgen: --plot: nothing plotted (it plots a weld module's log; for step tests see"
                   " fswgen identify --plot)", file=sys.stderr)
     if result.stop_reason == "max_time":  # cut off, not finished: the run did not do its job
-        print(f"fswgen: {path}: stopped by the time limit at t = {result.end_time_s:.3f} s: {args.entry} did not return",
-              file=sys.stderr)
+        print(f"fswgen: {path}: stopped by the time limit at t = {result.end_time_s:.3f} s:"
+              f" {args.entry} did not return", file=sys.stderr)
         return 1
     return 0
 

@@ -14,7 +14,6 @@ import math
 from dataclasses import dataclass
 
 from fswgen.codegen.generate import render_jobs
-from fswgen.codegen.render import traverse_segments
 from fswgen.job import Job
 from fswgen.job import envelope as safety_envelope
 from fswgen.reference import module_contract as contract
@@ -180,7 +179,7 @@ def motion_problems(job: Job, run) -> list[str]:
         if off > 1e-3 or not -1e-6 <= along <= 1 + 1e-6:
             out.append(f"traverse segment to {_xyz(q)} mm, not on the weld path from {_xyz(p0)} to {_xyz(p1)}")
             break
-    want_n = traverse_segments(job)
+    want_n = job.traverse_segments
     if len(trav["segments"]) != want_n:
         out.append(f"traverse in {len(trav['segments'])} segments, the job's path takes {want_n}")
     if trav["segment_s"] > TRAVERSE_SEGMENT_S + 1e-6:
