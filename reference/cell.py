@@ -260,7 +260,8 @@ def run_cell(
         on_move=probe.run.motions.append, tpwrite=tpwrite,
     )
     vc_settings["corr_mode"] = probe.act.robot_mode
-    vc = VirtualController(program, files_dir=files_dir, signals={wiring.force_signal: "ai"}, hooks=hooks, **vc_settings)
+    vc = VirtualController(program, files_dir=files_dir, signals={wiring.force_signal: "ai"}, hooks=hooks,
+                           **vc_settings)
     probe.run.result = vc.run(default_entry(program) if entry is None else entry)
     return probe.run
 

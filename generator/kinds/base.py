@@ -92,8 +92,12 @@ class ModuleKind:
         """The variables the kind's template prints (fswgen.codegen.context builds the shared ones)."""
         raise NotImplementedError
 
-    def reference_model(self, job, n: int, seed: int | None = None):
-        """What the module must log for n samples on the job's plant: the reference model of this kind."""
+    def reference_model(self, job, n: int, seed: int | None = None, *, plant=None, forces=None,
+                        corr_reading: str | None = None, precision: str = "float32"):
+        """What the module must log and write for n samples (a fswgen.reference.reference_run.ReferenceRun):
+        the reference model of this kind on the job's plant, on ``plant``, or fed the recorded ``forces``,
+        on a robot whose CorrWrite reading is ``corr_reading`` (default: the job's). verify compares every
+        run of the module with it."""
         raise NotImplementedError
 
     def verify_stages(self):

@@ -127,19 +127,26 @@ class StepTest(ModuleKind):
         }, segments)
         return ctx
 
-    def reference_model(self, job, n: int, seed: int | None = None, precision: str = "float32") -> list[tuple]:
-        """The log rows (log_columns) of fswgen.reference.steptest on the job's plant for n samples: the depth
-        schedule in float32 through the robot's path correction, the guards ending it with the depth held
-        (the module is float32 only: precision must be float32)."""
+    def reference_model(self, job, n: int, seed: int | None = None, *, plant=None, forces=None,
+                        corr_reading: str | None = None, precision: str = "float32"):
+        """fswgen.reference.steptest on the job's plant (or a replay of recorded ``forces``, or on ``plant``)
+        for n samples, as a ReferenceRun: the depth schedule in float32 through the robot's path correction
+        with the CorrWrite reading ``corr_reading`` (default: the job's), the guards ending it with the depth
+        held. The module is float32 only: precision must be float32."""
+        from fswgen.reference.cell import RecordedForce
         from fswgen.reference.module_contract import CORR_TOL_MM
+        from fswgen.reference.reference_run import ReferenceRun
         from fswgen.reference.steptest import run_steptest
 
         if precision != "float32":
             raise ValueError(f"a step test's reference model is float32 only, not {precision}")
+        if plant is None:
+            plant = job.plant(seed) if forces is None else RecordedForce(forces)
         g = job.guards
-        run = run_steptest(job.step_schedule(), job.wiring(), job.plant(seed), n, sensor_min_kN=g.sensor_min_kN,
-                           sensor_max_kN=g.sensor_max_kN, force_abort_kN=g.force_abort_kN, corr_tol_mm=CORR_TOL_MM)
-        return [tuple(getattr(r, c) for c in self.log_columns) for r in run.rows]
+        run = run_steptest(job.step_schedule(), job.wiring(), plant, n, sensor_min_kN=g.sensor_min_kN,
+                           sensor_max_kN=g.sensor_max_kN, force_abort_kN=g.force_abort_kN, corr_tol_mm=CORR_TOL_MM,
+                           corr_reading=corr_reading)
+        return ReferenceRun(self.log_columns, run.rows, run.writes_mm, run.forces_kN, run.fault)
 
     def verify_stages(self):
         from fswgen.verification.stages import STEPTEST_STAGES

@@ -100,16 +100,25 @@ class Weld(ModuleKind):
         })
         return ctx
 
-    def reference_model(self, job, n: int, seed: int | None = None, precision: str = "float32") -> list[tuple]:
-        """The log rows (log_columns) of the closed loop of eqs. 1-5, 23, 27 on the job's plant for n samples;
-        in float32 through the robot's path correction as the module writes it, CorrRead check included."""
-        from fswgen.reference.module_contract import CORR_TOL_MM
-        from fswgen.reference.cell import Actuator
+    def reference_model(self, job, n: int, seed: int | None = None, *, plant=None, forces=None,
+                        corr_reading: str | None = None, precision: str = "float32"):
+        """The closed loop of eqs. 1-5, 23, 27 on the job's plant (or a replay of recorded ``forces``, or on
+        ``plant``) for n samples, as a ReferenceRun. In float32 the depth goes to the robot as the module writes
+        it, CorrRead check included, on a robot with the CorrWrite reading ``corr_reading`` (default: the
+        job's); a guard fault ends the run at that sample, as the module stops the traverse."""
+        from fswgen.reference.cell import Actuator, RecordedForce
+        from fswgen.reference.module_contract import CORR_TOL_MM, FAULT_NONE
+        from fswgen.reference.reference_run import ReferenceRun
         from fswgen.reference.simulate import run_samples
 
-        actuator = Actuator(job.wiring()) if precision == "float32" else None
-        samples, _ = run_samples(job.controller(precision), job.plant(seed), n, actuator, CORR_TOL_MM)
-        return [tuple(getattr(s, c) for c in self.log_columns) for s in samples]
+        if plant is None:
+            plant = job.plant(seed) if forces is None else RecordedForce(forces)
+        act = Actuator(job.wiring(), corr_reading)
+        samples, measured = run_samples(job.controller(precision), plant, n,
+                                        act if precision == "float32" else None, CORR_TOL_MM)
+        last = samples[-1] if samples else None
+        fault = (last.fault, last.k) if last is not None and last.fault != FAULT_NONE else None
+        return ReferenceRun(self.log_columns, samples, act.writes_mm, measured, fault, [s.r_kN for s in samples])
 
     def verify_stages(self):
         from fswgen.verification.stages import WELD_STAGES

@@ -16,12 +16,9 @@ from dataclasses import dataclass
 from fswgen.codegen.generate import render_jobs
 from fswgen.job import Job
 from fswgen.job import envelope as safety_envelope
-from fswgen.reference import module_contract as contract
-from fswgen.reference.cell import AXES, Actuator, RecordedForce
-from fswgen.reference.f32 import f32, numtostr
-from fswgen.reference.module_contract import CORR_TOL_MM, FAULT_NONE, LOG_DECIMALS, TRAVERSE_SEGMENT_S
-from fswgen.reference.simulate import run_samples
-from fswgen.reference.steptest import run_steptest
+from fswgen.reference.cell import AXES
+from fswgen.reference.f32 import f32
+from fswgen.reference.module_contract import TRAVERSE_SEGMENT_S
 
 
 # --------------------------------------------------------------------------- the module's text
@@ -53,76 +50,12 @@ def text_difference(data: bytes, expected: str) -> TextDifference | None:
 
 
 # --------------------------------------------------------------------------- the log
-@dataclass(frozen=True)
-class Expected:
-    """What a run of the module must log and write, from the reference model of the job's kind."""
-
-    rows: list[list[str]]  # the log's rows as NumToStr writes them
-    offsets_mm: list[float]  # every CorrWrite's offset along the correction axis
-    forces_kN: list[float]  # the force the reference run read at each sample (a replay feeds them in)
-    fault: tuple[int, int] | None  # (fault code, sample) the run stops at; None: it runs to its end
-    references_kN: list[float]  # the reference force the weld follows at each sample (a step test: none)
-    samples: list = ()  # the reference model's samples (a weld's: fswgen.reference.tracking_controller.Sample)
-
-    @property
-    def fault_code(self) -> int:
-        return FAULT_NONE if self.fault is None else self.fault[0]
-
-
-def expected_rows(samples, columns) -> list[list[str]]:
-    return [[numtostr(getattr(s, c), LOG_DECIMALS[c]) for c in columns] for s in samples]
-
-
 def expected_meta(job: Job) -> dict[str, str]:
     """The log's ``# key=value`` lines verify checks: which job, which version of it, its process."""
     return {"job": job.name, "hash": job.source_hash, "kind": job.kind,
             "v_mm_s": f"{job.v_mm_s:g}", "spindle_rpm": f"{job.spindle_rpm:g}"}
 
 
-def reference_weld(job: Job, n: int, precision: str, seed: int | None, forces=None, plant=None,
-                   corr_reading: str | None = None):
-    """(samples, CorrWrite offsets, forces read) of the reference closed loop (eqs. 1-27 of the paper, the
-    tracking controller) on the job's plant, or of a replay of ``forces``, through the same actuator as the
-    cell.
-
-    A guard fault ends the run at that sample, as the module stops the traverse. In float32 the depth goes to
-    the robot as the module writes it, CorrRead check included, on a robot with the CorrWrite reading
-    ``corr_reading`` (default: the job's).
-    """
-    if plant is None:
-        plant = job.plant(seed) if forces is None else RecordedForce(forces)
-    act = Actuator(job.wiring(), corr_reading)
-    samples, measured = run_samples(job.controller(precision), plant, n, act if precision == "float32" else None,
-                                    CORR_TOL_MM)
-    return samples, act.writes_mm, measured
-
-
-def weld_expected(job: Job, n: int, seed: int | None, plant=None, forces=None,
-                  corr_reading: str | None = None) -> Expected:
-    """The float32 reference weld (reference_weld) as what the module must log."""
-    samples, offsets, measured = reference_weld(job, n, "float32", seed, forces=forces, plant=plant,
-                                                corr_reading=corr_reading)
-    last = samples[-1] if samples else None
-    fault = (last.fault, last.k) if last is not None and last.fault != FAULT_NONE else None
-    return Expected(expected_rows(samples, contract.LOG_COLUMNS["weld"]), offsets, measured, fault,
-                    [s.r_kN for s in samples], samples)
-
-
-def steptest_expected(job: Job, n: int, seed: int | None, plant=None, forces=None,
-                      corr_reading: str | None = None) -> Expected:
-    """The step test's reference model (fswgen.reference.steptest: the depth schedule open loop, its guards)
-    on a robot with that CorrWrite reading."""
-    g = job.guards
-    if plant is None:
-        plant = job.plant(seed) if forces is None else RecordedForce(forces)
-    run = run_steptest(job.step_schedule(), job.wiring(), plant, n, sensor_min_kN=g.sensor_min_kN,
-                       sensor_max_kN=g.sensor_max_kN, force_abort_kN=g.force_abort_kN, corr_tol_mm=CORR_TOL_MM,
-                       corr_reading=corr_reading)
-    return Expected(expected_rows(run.rows, contract.LOG_COLUMNS["steptest"]), run.writes_mm, run.forces_kN,
-                    run.fault, [], run.rows)
-
-
-# --------------------------------------------------------------------------- the motions
 def plan(job: Job) -> list[dict]:
     """The five motions of the weld cycle: approach, plunge, sampled traverse, out of the plate, retract."""
     r, wiring = job.robot_path, job.wiring()

@@ -280,7 +280,6 @@ class Side:
 def evaluate(root: Path, path: str, where: str, committed: str | None, full: bool = True) -> Side:
     """Load, render, design and simulate a job inside `root` (its revision's files); only load unless full."""
     from fswgen.codegen.render import render
-    from fswgen.verification.stages import closes_the_loop
 
     side = Side(path, committed=committed)
     with _cwd(root):
@@ -289,7 +288,7 @@ def evaluate(root: Path, path: str, where: str, committed: str | None, full: boo
             side.job = job
             if full:
                 side.module = render(job)
-            if full and closes_the_loop(job):  # a design to show and a loop to simulate
+            if full and job.module_kind.force_controller:  # a design to show and a loop to simulate
                 side.design = design_summary(job)
                 side.metrics, side.trace = behaviour(job)
         except JobError as exc:

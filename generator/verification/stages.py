@@ -24,7 +24,7 @@ from fswgen.reference.module_contract import (
 )
 from fswgen.reference.tracking_controller import fault_pendant_lines
 from fswgen.verification import oracle
-from fswgen.verification.oracle import Expected
+from fswgen.reference.reference_run import ReferenceRun
 from fswgen.verification.report import Mismatch, Report, StageResult
 
 #: the readings of ClearPath in a TRAP the virtual controller implements (reference/rapid/DESIGN.md)
@@ -56,13 +56,13 @@ class VerifyRun:
     def columns(self) -> tuple[str, ...]:
         return contract.LOG_COLUMNS[self.job.kind]
 
-    def expected(self, plant=None, forces=None, corr_reading: str | None = None) -> Expected:
+    def expected(self, plant=None, forces=None, corr_reading: str | None = None) -> ReferenceRun:
         """The reference model's run (on the job's plant by default) as what the module must log."""
-        return self.stages.reference(self.job, self.n, self.seed, plant=plant, forces=forces,
-                                     corr_reading=corr_reading)
+        return self.job.module_kind.reference_model(self.job, self.n, self.seed, plant=plant, forces=forces,
+                                                    corr_reading=corr_reading)
 
     @cached_property
-    def nominal_expected(self) -> Expected:
+    def nominal_expected(self) -> ReferenceRun:
         return self.expected()
 
     def run(self, plant, **options):
@@ -75,7 +75,7 @@ class VerifyRun:
         return self.run(self.job.plant(self.seed))
 
 
-def compare_run(stage: StageResult, job: Job, run, expected: Expected, columns, *, motion=None,
+def compare_run(stage: StageResult, job: Job, run, expected: ReferenceRun, columns, *, motion=None,
                 pendant=None):
     """The run's motions, teach-pendant lines, log (``# key`` lines, header, every cell) and path corrections
     against the expected ones; the parsed log (None: none to read). motion: the motion problems (None: the
@@ -124,7 +124,7 @@ def check_envelope(stage: StageResult, job: Job, run, log, slack_mm: float = 0.0
         stage.add(Mismatch(stage.name, k, f"envelope: {what}", got, want))
 
 
-def compare_against(ctx: VerifyRun, stage: StageResult, run, expected: Expected, *, slack_mm: float = 0.0,
+def compare_against(ctx: VerifyRun, stage: StageResult, run, expected: ReferenceRun, *, slack_mm: float = 0.0,
                     clearpath_mode: str = "ends_motion"):
     """A whole run against the reference model's: motions (the nominal cycle, or the stop after the fault the
     reference stops at), pendant, log, corrections; then the trace against the safety envelope."""
@@ -233,7 +233,7 @@ class Float64(Stage):
         # its result is the report's float64 table, one entry per signal, not a stage result
         if ctx.nominal_log is None:
             return
-        samples, _, _ = oracle.reference_weld(ctx.job, ctx.n, "float64", ctx.seed)
+        samples = ctx.job.module_kind.reference_model(ctx.job, ctx.n, ctx.seed, precision="float64").samples
         tolerances = ctx.tolerances[ctx.job.kind]
         for c in ctx.columns:
             module = ctx.nominal_log.column(c)
@@ -471,14 +471,11 @@ class StopMidTraverse(Stage):
 # --------------------------------------------------------------------------- the lists
 @dataclass(frozen=True)
 class StageList:
-    """A kind of module's stages, in the order verify runs them, and what they ask of the kind: its reference
-    model (oracle.weld_expected: (job, n, seed, plant=, forces=, corr_reading=) -> Expected) and whether its
-    module closes the loop (a controller design; a step test runs a fixed schedule)."""
+    """A kind of module's stages, in the order verify runs them (the kind hands it out:
+    ModuleKind.verify_stages); what each run is compared with comes from the kind's reference model."""
 
     kind: str
     stages: tuple[Stage, ...]
-    reference: Callable[..., Expected]
-    closes_the_loop: bool
 
     def __iter__(self):
         return iter(self.stages)
@@ -490,25 +487,17 @@ OTHER_CORR_READING, STOP_MID_TRAVERSE = OtherCorrReading(), StopMidTraverse()
 WELD_STAGES = StageList("weld", (
     GENERATED_TEXT, REPLAY, CLOSED_LOOP, FITNESS, Float64(), RecordedForces(), Guards(weld_guard_cases),
     OTHER_CORR_READING, LateSamples(), STOP_MID_TRAVERSE,
-), oracle.weld_expected, closes_the_loop=True)
+))
 
 STEPTEST_STAGES = StageList("steptest", (
     GENERATED_TEXT, REPLAY, CLOSED_LOOP, FITNESS, STOP_MID_TRAVERSE, OTHER_CORR_READING,
     Guards(steptest_guard_cases),
-), oracle.steptest_expected, closes_the_loop=False)
-
-_BY_KIND = {s.kind: s for s in (WELD_STAGES, STEPTEST_STAGES)}
+))
 
 
 def stages_for(job: Job) -> StageList:
-    """The stage list of the job's kind of module: the one place verify picks it."""
-    return _BY_KIND[job.kind]
-
-
-def closes_the_loop(job: Job) -> bool:
-    """Does the job's module run the feedback controller (its design, its simulated behaviour, its comparison
-    in a cell), rather than a fixed schedule?"""
-    return stages_for(job).closes_the_loop
+    """The stage list of the job's kind of module, as its kind hands it out: the one place verify picks it."""
+    return job.module_kind.verify_stages()
 
 
 def verify_program(program, text: str, job: Job, report: Report, seed: int | None, tolerances: dict) -> None:

@@ -26,7 +26,7 @@ from fswgen.reference.rapid import RapidError
 from fswgen.reference.input_error import InputError
 from fswgen.verification.report import Report, StageResult
 from fswgen.verification.stages import (
-    GENERATED_TEXT, VerifyRun, closes_the_loop, compare_against, stages_for, verify_program,
+    GENERATED_TEXT, VerifyRun, compare_against, stages_for, verify_program,
 )
 
 # the job path is the rest of the line (it may hold spaces); modules generated before the modules could
@@ -160,7 +160,7 @@ def verify_cell(module_paths, main_path: Path | None = None, seed: int | None = 
         if not run.motions:
             report.notes.append(f"{job.entry_routine} was not called by the cell's main program")
             continue
-        if not closes_the_loop(job):
+        if not job.module_kind.force_controller:
             report.notes.append("a step test in a cell is run, not compared (fswgen verify compares it alone)")
             continue
         cell = StageResult("cell", proves="in the cell's task beside the other modules, the module logs and writes"

@@ -109,10 +109,9 @@ def test_the_modules_first_samples_are_the_reference_models():
     run = run_cell(load_program(render(job), "fig7_constant.mod"), job.wiring(), job.plant(),
                    devices=job.file_devices())
     log = parse_log(run.result.files[job.log_file], job.log_file)
-    columns = job.module_kind.log_columns
     reference = job.module_kind.reference_model(job, 20)
     for c in ("F_hat_kN", "r_kN", "e1_kN", "e_kN", "u", "d_cmd_mm", "limited"):
-        expected = [float(numtostr(row[columns.index(c)], LOG_DECIMALS[c])) for row in reference]
+        expected = [float(numtostr(x, LOG_DECIMALS[c])) for x in reference.values(c)]
         assert log.column(c)[:20] == expected, c
 
 

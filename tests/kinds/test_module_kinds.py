@@ -92,12 +92,11 @@ def test_the_weld_header_states_the_kinds_robust_lines_and_the_step_test_none():
 def test_the_reference_model_logs_the_kinds_columns_within_the_envelope(name):
     job = load_job(name)
     n = 300
-    rows = job.module_kind.reference_model(job, n)
+    run = job.module_kind.reference_model(job, n)
     columns = job.module_kind.log_columns
-    assert len(rows) == n and all(len(r) == len(columns) for r in rows)
-    k, d = columns.index("k"), columns.index("d_cmd_mm")
-    assert [r[k] for r in rows] == list(range(n))
-    depths = [job.initial_depth_mm] + [r[d] for r in rows]
+    assert run.columns == columns and len(run.rows) == n and all(len(r) == len(columns) for r in run.rows)
+    assert run.values("k") == list(range(n)) and run.fault is None and len(run.offsets_mm) == n
+    depths = [job.initial_depth_mm] + run.values("d_cmd_mm")
     lim = job.limits
     assert all(lim.depth_min_mm - 1e-6 <= x <= lim.depth_max_mm + 1e-6 for x in depths)
     assert max(abs(b - a) for a, b in zip(depths, depths[1:])) <= job.depth_step_per_sample_mm + 1e-6
@@ -105,18 +104,16 @@ def test_the_reference_model_logs_the_kinds_columns_within_the_envelope(name):
 
 def test_the_step_tests_reference_model_commands_its_schedule():
     job = load_job(STEP)
-    rows = job.module_kind.reference_model(job, 520)
-    d = job.module_kind.log_columns.index("d_cmd_mm")
-    assert [r[d] for r in rows] == job.step_schedule().depths_f32(520)
+    run = job.module_kind.reference_model(job, 520)
+    assert run.values("d_cmd_mm") == job.step_schedule().depths_f32(520)
 
 
 def test_the_weld_reference_model_in_float64_follows_the_float32_one():
     job = load_job(WELD)
-    f32_rows = job.module_kind.reference_model(job, 200)
-    f64_rows = job.module_kind.reference_model(job, 200, precision="float64")
-    d = job.module_kind.log_columns.index("d_cmd_mm")
-    assert max(abs(a[d] - b[d]) for a, b in zip(f32_rows, f64_rows)) < 1e-3  # rounding, not another loop
-    assert [a[d] for a in f32_rows] != [b[d] for b in f64_rows]  # and yet two precisions
+    f32_depths = job.module_kind.reference_model(job, 200).values("d_cmd_mm")
+    f64_depths = job.module_kind.reference_model(job, 200, precision="float64").values("d_cmd_mm")
+    assert max(abs(a - b) for a, b in zip(f32_depths, f64_depths)) < 1e-3  # rounding, not another loop
+    assert f32_depths != f64_depths  # and yet two precisions
 
 
 def test_verify_stages_are_the_kinds_own_and_verify_runs_them():
@@ -126,7 +123,6 @@ def test_verify_stages_are_the_kinds_own_and_verify_runs_them():
         job = load_job(name)
         stages = job.module_kind.verify_stages()
         assert stages.kind == job.kind and stages is stages_for(job)
-        assert stages.closes_the_loop == job.module_kind.force_controller
 
 
 @pytest.mark.parametrize("end_x, want", [(200.0, 92), (2.18, 1), (2.19, 2), (4.36, 2)])

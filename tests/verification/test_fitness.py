@@ -136,8 +136,8 @@ def test_shipped_fig7_is_safe_under_both_readings():
     assert len(other) == 1 and other[0].ok and other[0].samples >= 2
     # fig7 on a robot that adds: fault 4 within the first samples, the tool held at the last depth
     job = load_job("fig7_constant")
-    ref, _, _ = oracle.reference_weld(job, 917, "float32", None, corr_reading="incremental")
-    assert ref[-1].fault == 4 and len(ref) == other[0].samples
+    ref = job.module_kind.reference_model(job, 917, corr_reading="incremental")
+    assert ref.fault_code == 4 and len(ref.samples) == other[0].samples
 
 
 def test_steptest_path_into_the_plate_is_outside_the_envelope(tmp_path):

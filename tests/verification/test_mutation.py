@@ -328,7 +328,7 @@ def replay_problem(text: str, job_path: Path) -> str | None:
     try:
         if job_path not in _REPLAY_CACHE:
             job = load_job(job_path)
-            _REPLAY_CACHE[job_path] = (job, oracle.weld_expected(job, oracle.expected_samples(job), None))
+            _REPLAY_CACHE[job_path] = (job, job.module_kind.reference_model(job, oracle.expected_samples(job)))
         job, expected = _REPLAY_CACHE[job_path]
         try:
             program = load_program(text, "mutant.mod", target=job["job"]["target"])
