@@ -140,10 +140,3 @@ def call_all(pyname: str):
                 parts.append(vals[k])
         return result(sig, f"{pyname}({', '.join(parts)})")
     return gen
-
-
-def no_effect(c, ctx, node, sig, bound):
-    """Generator of an instruction whose effect this interpreter does not model because nothing
-    it models depends on it (AccSet, VelSet, ConfL, ...): the arguments are checked, no code runs."""
-    values(c, ctx, sig, bound)
-    return ["pass"]

@@ -86,6 +86,10 @@ class RunResult:
     connected_corrections: list = field(default_factory=list)  # offset [x, y, z] per connected descriptor
     open_files: list = field(default_factory=list)           # names of files still open
     event_log: list = field(default_factory=list)   # ErrWrite / ErrLog messages: DESIGN.md, "Library"
+    # VelSet, AccSet, ConfL, ConfJ, SingArea in the order run: {instruction, its arguments
+    # (override_pct, max_mm_s | acc_pct, ramp_pct | mode), time_s, file, line}: DESIGN.md, "Motion settings"
+    motion_settings: list = field(default_factory=list)
+    tp_erases_s: list = field(default_factory=list)  # TPErase: when the pendant's screen was cleared
 
 
 class VirtualController(LibraryMixin):
@@ -243,7 +247,8 @@ class VirtualController(LibraryMixin):
             overruns=self.overruns, files=self._file_texts(), stop_reason=reason,
             statements=ns["_nst"], max_trap_duration_s=dict(self.max_trap),
             overrun_times_s=self.overrun_times, stopped_from_outside=reason == "outside",
-            undo_handlers_run=list(self.undo_run), event_log=list(self.event_log), **left)
+            undo_handlers_run=list(self.undo_run), event_log=list(self.event_log),
+            motion_settings=list(self.motion_settings), tp_erases_s=list(self.tp_erases_s), **left)
 
     def _stopped_by(self, err: RapidRuntimeError) -> RapidRuntimeError:
         """The error that stopped the run, carrying the event log written up to it (ErrWrite before

@@ -14,7 +14,7 @@ import math
 
 from . import lib_pose as P
 from . import runtime as RT
-from .calls import call, no_effect, values
+from .calls import call, values
 from .errors import StopProgram, run_error
 from .registry import builtin
 
@@ -127,12 +127,28 @@ builtin("SearchL", "instruction", "\\switch Stop | \\switch PStop | \\switch SSt
 builtin("StopMove", "instruction", "\\switch Quick | \\switch AllMotionTasks", code=call("_b_stopmove"))
 builtin("StartMove", "instruction", "\\switch AllMotionTasks", code=call("_b_startmove"))
 builtin("ClearPath", "instruction", code=call("_b_clearpath"))
-# Speed and configuration settings: nothing modelled depends on them (every zone acts as fine,
-# no joint limits), so their arguments are checked and nothing runs.
-for _name, _params in (("AccSet", "num Acc, num Ramp"), ("VelSet", "num Override, num Max"),
-                       ("ConfL", "\\switch On | \\switch Off"), ("ConfJ", "\\switch On | \\switch Off"),
-                       ("SingArea", "\\switch Wrist | \\switch Arm | \\switch Off")):
-    builtin(_name, "instruction", _params, code=no_effect)
+# Speed and configuration settings (DESIGN.md, "Motion settings"): VelSet scales and limits the
+# speeds of the motions that follow; AccSet, ConfL, ConfJ and SingArea change nothing this
+# interpreter models (every zone acts as fine, no joint limits or configurations), so each call is
+# recorded in the run's result (RunResult.motion_settings) for a check to see, never dropped.
+def _setting(pyname: str, *names: str):
+    """Generator: ``pyname(args..., file, line)``: the call's place goes into its record."""
+    def gen(c, ctx, node, sig, bound):
+        a = values(c, ctx, sig, bound)
+        if names and names[0].startswith("\\") and all(a[n[1:]] == "_ABSENT" for n in names):
+            c.err(node, f"{sig.name} needs one of {', '.join(names)}")
+        args = [a[n.lstrip("\\")] for n in names]
+        return [f"{pyname}({', '.join(args + [repr(c.fn), repr(node.line)])})"]
+    return gen
+
+
+builtin("VelSet", "instruction", "num Override, num Max", code=_setting("_b_velset", "override", "max"),
+        errors=("ERR_ARGVALERR",))
+builtin("AccSet", "instruction", "num Acc, num Ramp",
+        code=_setting("_b_accset", "acc", "ramp"), errors=("ERR_ARGVALERR",))
+for _name, _switches in (("ConfL", ("On", "Off")), ("ConfJ", ("On", "Off")), ("SingArea", ("Wrist", "Arm", "Off"))):
+    builtin(_name, "instruction", " | ".join(f"\\switch {w}" for w in _switches),
+            code=_setting(f"_b_{_name.lower()}", *(f"\\{w.lower()}" for w in _switches)))
 
 builtin("corrdescr", "type", value=CorrDescr)
 builtin("CorrCon", "instruction", "VAR corrdescr Descr", code=call("_b_corrcon", "descr"))
@@ -169,6 +185,47 @@ class MotionMixin:
         self.kin_tframe = _IDENT       # the active tool's tframe (the last motion's tool)
         self.kin_wobj = _IDENT         # the active work object's world pose
         self.rot_world = [1.0, 0.0, 0.0, 0.0]   # TCP orientation in world
+        # VelSet: the override (%) and the TCP speed limit (mm/s) of the motions that follow. No
+        # limit before the first VelSet: ABB's start value is the robot's vmax.v_tcp (recalled),
+        # which differs per robot, so the programmed speed stands until a VelSet gives one.
+        self.vel_override = 100.0
+        self.vel_max = math.inf
+        self.motion_settings: list[dict] = []   # every VelSet, AccSet, ConfL, ConfJ, SingArea, in order
+
+    # ---------------------------------------------------------------- motion settings
+    def _setting_record(self, name: str, fname: str, line: int, **args):
+        self.motion_settings.append({"instruction": name, **args, "time_s": self.now / 1e6,
+                                     "file": fname, "line": line})
+
+    def _b_velset(self, override, vmax, fname, line):
+        if not (math.isfinite(override) and override > 0):
+            raise run_error("ERR_ARGVALERR", f"VelSet Override {override:g} %: a percentage > 0")
+        if not (vmax > 0):
+            raise run_error("ERR_ARGVALERR", f"VelSet Max {vmax:g} mm/s: a speed > 0")
+        self.vel_override, self.vel_max = float(override), float(vmax)
+        self._setting_record("VelSet", fname, line, override_pct=float(override), max_mm_s=float(vmax))
+
+    def _b_accset(self, acc, ramp, fname, line):
+        # Recorded only: a motion here takes distance / speed, without acceleration phases.
+        for what, v in (("Acc", acc), ("Ramp", ramp)):
+            if not (math.isfinite(v) and 0 < v):
+                raise run_error("ERR_ARGVALERR", f"AccSet {what} {v:g} %: a percentage > 0")
+        self._setting_record("AccSet", fname, line, acc_pct=float(acc), ramp_pct=float(ramp))
+
+    def _switch_setting(self, name, fname, line, **given):
+        on = [k for k, v in given.items() if v is not RT.ABSENT]
+        if len(on) != 1:
+            raise run_error("ERR_ARGVALERR", f"{name} needs one of {', '.join(chr(92) + k for k in given)}")
+        self._setting_record(name, fname, line, mode=on[0])
+
+    def _b_confl(self, on, off, fname, line):
+        self._switch_setting("ConfL", fname, line, On=on, Off=off)
+
+    def _b_confj(self, on, off, fname, line):
+        self._switch_setting("ConfJ", fname, line, On=on, Off=off)
+
+    def _b_singarea(self, wrist, arm, off, fname, line):
+        self._switch_setting("SingArea", fname, line, Wrist=wrist, Arm=arm, Off=off)
 
     def _world(self, trans, wobj):
         p = list(trans)
@@ -184,20 +241,29 @@ class MotionMixin:
         start = self.tcp_nominal()
         if dist is None:
             dist = math.sqrt(sum((a - b) ** 2 for a, b in zip(target, start)))
+        # VelSet (ABB's VelSet page, as recalled): the override scales the speed, \V included,
+        # and a timed motion (\T) takes 100 / override times as long; Max limits the TCP speed
+        # but not a timed motion. Override 100 and no Max leave every number as programmed.
+        ov = self.vel_override
+        vp = speed[0] if v is RT.ABSENT else v
         if t is not RT.ABSENT:
-            dur = t
+            dur = t if ov == 100.0 else t * 100.0 / ov
+            vt = vp
         else:
-            vt = speed[0] if v is RT.ABSENT else v
-            if vt <= 0:
-                raise run_error("ERR_ARGVALERR", f"speed {vt:g} mm/s")
+            if vp <= 0:
+                raise run_error("ERR_ARGVALERR", f"speed {vp:g} mm/s")
+            vt = vp if ov == 100.0 else vp * ov / 100.0
+            if vt > self.vel_max:
+                vt = self.vel_max
             dur = dist / vt
         dur_us = self._us(dur, "motion time")
         self.path_corr = corr is not RT.ABSENT
         if self.hooks.on_move is not None:
             self.hooks.on_move({
                 "start_mm": list(start), "target_mm": list(target), "orient": list(tp[1]),
-                "v_mm_s": speed[0] if v is RT.ABSENT else v, "t_start_s": self.now / 1e6,
+                "v_mm_s": vt, "t_start_s": self.now / 1e6,
                 "t_end_s": (self.now + dur_us) / 1e6, "corr": self.path_corr,
+                "v_programmed_mm_s": vp, "override_pct": ov,
             })
         if dur_us < 0:
             raise run_error("ERR_ARGVALERR", "negative time")

@@ -11,7 +11,7 @@ import collections
 import math
 
 from . import runtime as RT
-from .calls import call, call_all, no_effect
+from .calls import call, call_all
 from .errors import ERRNUM, FatalError, run_error
 from .registry import builtin
 
@@ -40,8 +40,9 @@ _TEXT = "\\string Header, \\string Message | \\string MsgArray{*}, \\switch Wrap
 _BREAK_ERRORS = ("ERR_TP_MAXTIME", "ERR_TP_DIBREAK", "ERR_TP_DOBREAK", "ERR_TP_NO_CLIENT")
 builtin("TPWrite", "instruction", "string String, \\num Num | \\bool Bool | \\pos Pos | \\orient Orient | "
         "\\dnum Dnum", code=call("_b_tpwrite", "string", "num", "bool", "pos", "orient", "dnum"))
-# The pendant's screen is not modelled (tp_lines is what was written): nothing to erase.
-builtin("TPErase", "instruction", code=no_effect)
+# tp_lines is everything written; an erase of the screen is recorded there as its time
+# (RunResult.tp_erases_s), so what the operator saw last is what follows the last erase.
+builtin("TPErase", "instruction", code=call("_b_tperase"))
 builtin("TPReadFK", "instruction", "INOUT num TPAnswer, string TPText, string TPFK1, string TPFK2, string TPFK3, "
         "string TPFK4, string TPFK5, " + _BREAKS, code=call_all("_b_tpreadfk"), errors=_BREAK_ERRORS)
 builtin("TPReadNum", "instruction", "INOUT num TPAnswer, string TPText, " + _BREAKS, code=call_all("_b_tpreadnum"),
@@ -80,6 +81,10 @@ class PendantMixin:
     def _pendant_reset(self):
         self._answers = collections.deque(self.pendant_script)
         self._answer_no = 0
+        self.tp_erases_s: list[float] = []   # TPErase: the simulated times the screen was cleared
+
+    def _b_tperase(self):
+        self.tp_erases_s.append(self.now / 1e6)
 
     def _tp_line(self, line: str):
         self.tp_lines.append(line)
