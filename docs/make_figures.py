@@ -38,8 +38,8 @@ FIGURES: list[tuple[tuple[str, ...], list[list[str]]]] = [
      [*STEP_TESTS, ["fswgen", "identify", *(f"logs/steptest_run{i}.csv" for i in STEP_RUNS), "--plot", "."]]),
     (("replay_fig8.png",), [
         ["fswgen", "generate", "fig8_steps"],
-        ["fswgen", "run", "rapid_out/fig8_steps.mod", "--job", "fig8_steps", "--files", "."],
-        ["fswgen", "replay", "fig8_steps.csv", "--job", "fig8_steps", "--plot", "replay_fig8.png"],
+        ["fswgen", "run", "rapid_out/fig8_steps.mod", "--job", "fig8_steps", "--files", "fig8_log"],
+        ["fswgen", "replay", "fig8_log/fig8_steps.csv", "--job", "fig8_steps", "--plot", "replay_fig8.png"],
     ]),
 ]
 

@@ -26,7 +26,10 @@ def register(sub) -> None:
                    help="the operator's answer to the next pendant dialog (TPReadFK key 1-5, TPReadNum number,"
                         " UIMsgBox button; repeatable, used in order; <timeout>: no answer)")
     r.add_argument("--job", help="run against this job's simulated plant")
-    r.add_argument("--files", help="folder standing for the controller's file device (default: memory)")
+    r.add_argument("--files", metavar="DIR",
+                   help="folder standing for the controller's file device (default: memory): a folder of its own,"
+                        " never a project or a git repository; the program may create new files there and write"
+                        " only those")
     r.add_argument("--trace", help="write one line per sample (sensor, depth, TCP) to this CSV")
     r.add_argument("--plot", help="plot the weld log like Figs. 7-9 (PNG)")
     r.add_argument("--target", choices=("irc5", "s4c"), help="controller generation (default: the job's, else irc5)")
@@ -109,6 +112,9 @@ def cmd_run(args) -> int:
     files_dir = Path(args.files) if args.files else None
     made_dir = files_dir is not None and not files_dir.exists()
     if files_dir is not None:
+        from fswgen.reference.rapid.devices import check_files_folder
+
+        check_files_folder(files_dir)   # never a project, a repository or fswgen itself: exit 2
         try:
             files_dir.mkdir(parents=True, exist_ok=True)
         except OSError as exc:

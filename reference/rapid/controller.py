@@ -31,6 +31,7 @@ from typing import Callable, Optional
 
 from . import runtime as RT
 from .compiler import Program
+from .devices import check_files_folder
 from .errors import (FatalError, RapidRuntimeError, RapidSemanticError, StopProgram, errname,
                      run_error)
 from .lib_io import INPUT_KINDS, SIGNAL_KINDS, SIGNAL_POLL_S
@@ -42,6 +43,7 @@ from .rtypes import PREDEFINED, copy_value
 
 # Bounds of one run (settings of VirtualController; see DESIGN.md "Bounds").
 MAX_WRITE_BYTES = 64 * 1024 * 1024   # bytes written to files in one run, all files together
+MAX_FILES = 100                      # files one run creates (disk or memory)
 ITIMER_MIN_CYCLIC_S = 0.1            # ITimer period minimum, cyclic (ABB's ITimer page; unverified)
 ITIMER_MIN_SINGLE_S = 0.01           # ITimer \Single / \SingleSafe minimum (same source; unverified)
 
@@ -107,9 +109,14 @@ class VirtualController(LibraryMixin):
                  stop_at_s: Optional[float] = None, undo_on_exit: bool = True,
                  clearpath_mode: str = "ends_motion", inputs: Optional[dict] = None,
                  signal_bits: Optional[dict] = None, signal_poll_s: float = SIGNAL_POLL_S,
-                 pendant_answers: Optional[list] = None, socket_max_wait_s: float = 60.0):
+                 pendant_answers: Optional[list] = None, socket_max_wait_s: float = 60.0,
+                 max_files: int = MAX_FILES):
         self.prog = prog
         self.files_dir = pathlib.Path(files_dir) if files_dir is not None else None
+        if self.files_dir is not None:   # a folder of its own: never a project, a repository, fswgen
+            check_files_folder(self.files_dir)
+        # Creating more files than this stops the run: a loop cannot fill a folder.
+        self.max_files = int(max_files)
         self.hooks = hooks or Hooks()
         self.max_us = int(round(max_time_s * 1e6))
         self.stmt_cost = float(trap_statement_cost_s)

@@ -140,6 +140,7 @@ class FilesMixin:
         self.files_written: dict[str, object] = {}   # name -> text read back at close (None: memory)
         self.memfiles: dict[str, list] = {}
         self.write_left = self.max_write_bytes
+        self.files_created: dict[str, object] = {}   # name -> (st_dev, st_ino) on disk, None in memory
 
     def _b_open(self, obj, file, dev: IODev, read, write, append, binary):
         self.io_count += 1
@@ -164,11 +165,18 @@ class FilesMixin:
         name = "/".join(parts)
         if mode == "read":
             return self._open_read(dev, parts, name)
+        known = name in self.files_created
+        if not known and len(self.files_created) >= self.max_files:
+            raise FatalError("ERR_FILEOPEN", f"Open {name!r}: one run creates at most {self.max_files} files"
+                                             f" (max_files)")
         if self.files_dir is None:
             dev.f = MemFile(self.memfiles, name, mode == "append")
             self.files_written[name] = None
+            self.files_created[name] = None
         else:
-            dev.f = open_under(self.files_dir, parts, mode == "append", name)
+            dev.f, ident = open_under(self.files_dir, parts, mode == "append", name,
+                                      self.files_created[name] if known else None)
+            self.files_created[name] = ident
         dev.name, dev.mode = name, mode
         self.open_devs.append(dev)
 

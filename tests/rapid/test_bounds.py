@@ -94,10 +94,11 @@ def test_hard_link_and_fifo_refused(cell):
     other = outside / "other.txt"
     other.write_text("keep\n")
     os.link(other, files / "hard.txt")
-    refused_open(files, '"HOME:" \\File:="hard.txt"', "hard link")
+    # an existing name is never opened for writing (O_EXCL): neither the link nor the FIFO
+    refused_open(files, '"HOME:" \\File:="hard.txt"', "the file exists and this run did not create it")
     assert other.read_text() == "keep\n"
     os.mkfifo(files / "pipe")
-    refused_open(files, '"HOME:" \\File:="pipe"', "not a regular file")  # and no wait for a reader
+    refused_open(files, '"HOME:" \\File:="pipe"', "the file exists")  # and no wait for a reader
 
 
 def test_nul_in_a_file_name_is_a_rapid_error(cell):
@@ -178,9 +179,11 @@ def test_byte_cap_counts_every_file_of_the_run(tmp_path):
       ENDPROC
     ENDMODULE
     """
-    VirtualController(load_program(src, "c.mod"), files_dir=tmp_path, max_write_bytes=33).run()
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    VirtualController(load_program(src, "c.mod"), files_dir=tmp_path / "a", max_write_bytes=33).run()
     with pytest.raises(RapidRuntimeError, match="ERR_FILEACC: device full"):
-        VirtualController(load_program(src, "c.mod"), files_dir=tmp_path, max_write_bytes=32).run()
+        VirtualController(load_program(src, "c.mod"), files_dir=tmp_path / "b", max_write_bytes=32).run()
 
 
 # ---------------------------------------------------------------- data sizes

@@ -40,12 +40,25 @@ def test_every_open_of_a_shipped_module_names_its_mode():
 
 @pytest.mark.parametrize("reading", ["write", "append"])
 def test_log_is_the_same_under_each_open_default(reading, tmp_path):
-    (tmp_path / LOG).write_text("an older log\n", encoding="latin-1")
     r = run_cell(load_program(TEXT, "fig7_constant.mod"), JOB.wiring(), plant(), files_dir=tmp_path,
                  open_default_mode=reading)
     log = r.result.files[LOG]
-    assert "an older log" not in log and log.startswith("#")
+    written = run_cell(load_program(TEXT, "fig7_constant.mod"), JOB.wiring(), plant(),
+                       open_default_mode="write").result.files[LOG]
+    assert log.startswith("#") and log == written
     assert (tmp_path / LOG).read_text(encoding="latin-1") == log
+
+
+def test_an_older_log_is_never_overwritten(tmp_path):
+    """The module's Open \\Write of a log that exists (not created by this run) is refused: the
+    older log stays as it was."""
+    (tmp_path / LOG).write_text("an older log\n", encoding="latin-1")
+    try:
+        r = run_cell(load_program(TEXT, "fig7_constant.mod"), JOB.wiring(), plant(), files_dir=tmp_path)
+        assert LOG not in r.result.files
+    except RapidRuntimeError as exc:
+        assert "the file exists and this run did not create it" in str(exc)
+    assert (tmp_path / LOG).read_text(encoding="latin-1") == "an older log\n"
 
 
 @pytest.mark.parametrize("reading", ["stops", "propagates"])
