@@ -25,6 +25,9 @@ def register(sub) -> None:
     r.add_argument("--answer", action="append", default=[], metavar="VALUE",
                    help="the operator's answer to the next pendant dialog (TPReadFK key 1-5, TPReadNum number,"
                         " UIMsgBox button; repeatable, used in order; <timeout>: no answer)")
+    r.add_argument("--allow-socket", action="append", default=[], metavar="HOST:PORT",
+                   help="let the program bind or connect to this loopback address (127.0.0.1 or localhost;"
+                        " repeatable); sockets are off otherwise")
     r.add_argument("--job", help="run against this job's simulated plant")
     r.add_argument("--files", metavar="DIR",
                    help="folder standing for the controller's file device (default: memory): a folder of its own,"
@@ -109,6 +112,13 @@ def cmd_run(args) -> int:
         settings["clearpath_mode"] = args.clearpath
     if args.answer:
         settings["pendant_answers"] = list(args.answer)
+    if args.allow_socket:
+        from fswgen.reference.rapid.lib_socket import allowed_sockets
+
+        try:
+            settings["allow_sockets"] = sorted(allowed_sockets(args.allow_socket))
+        except ValueError as exc:
+            raise RunInputError(f"--allow-socket: {exc}") from None
     files_dir = Path(args.files) if args.files else None
     made_dir = files_dir is not None and not files_dir.exists()
     if files_dir is not None:

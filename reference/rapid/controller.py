@@ -92,6 +92,8 @@ class RunResult:
     # (override_pct, max_mm_s | acc_pct, ramp_pct | mode), time_s, file, line}: DESIGN.md, "Motion settings"
     motion_settings: list = field(default_factory=list)
     tp_erases_s: list = field(default_factory=list)  # TPErase: when the pendant's screen was cleared
+    # every SocketBind / SocketConnect tried: {instruction, address, port, allowed, time_s}
+    socket_attempts: list = field(default_factory=list)
 
 
 class VirtualController(LibraryMixin):
@@ -110,7 +112,7 @@ class VirtualController(LibraryMixin):
                  clearpath_mode: str = "ends_motion", inputs: Optional[dict] = None,
                  signal_bits: Optional[dict] = None, signal_poll_s: float = SIGNAL_POLL_S,
                  pendant_answers: Optional[list] = None, socket_max_wait_s: float = 60.0,
-                 max_files: int = MAX_FILES):
+                 max_files: int = MAX_FILES, allow_sockets=()):
         self.prog = prog
         self.files_dir = pathlib.Path(files_dir) if files_dir is not None else None
         if self.files_dir is not None:   # a folder of its own: never a project, a repository, fswgen
@@ -160,7 +162,7 @@ class VirtualController(LibraryMixin):
             raise ValueError("clearpath_mode must be 'ends_motion' or 'resumes'")
         # What ClearPath in a trap does to the interrupted motion instruction is unverified.
         self.clearpath_mode = clearpath_mode
-        self._library_init(pendant_answers, socket_max_wait_s)
+        self._library_init(pendant_answers, socket_max_wait_s, allow_sockets)
         self.signals = {}
         for name, kind in (signals or {}).items():
             k = kind.lower()
@@ -255,13 +257,16 @@ class VirtualController(LibraryMixin):
             statements=ns["_nst"], max_trap_duration_s=dict(self.max_trap),
             overrun_times_s=self.overrun_times, stopped_from_outside=reason == "outside",
             undo_handlers_run=list(self.undo_run), event_log=list(self.event_log),
-            motion_settings=list(self.motion_settings), tp_erases_s=list(self.tp_erases_s), **left)
+            motion_settings=list(self.motion_settings), tp_erases_s=list(self.tp_erases_s),
+            socket_attempts=list(self.socket_attempts), **left)
 
     def _stopped_by(self, err: RapidRuntimeError) -> RapidRuntimeError:
         """The error that stopped the run, carrying the event log written up to it (ErrWrite before
         the failure is what a user debugging it needs); files are closed as at the end of a run."""
         self._library_close()
         err.event_log = list(self.event_log)
+        err.socket_attempts = list(self.socket_attempts)   # a refused socket is one of them
+        err.motion_settings = list(self.motion_settings)
         return err
 
     def _wrap_calls(self, ns):

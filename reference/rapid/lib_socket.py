@@ -1,10 +1,15 @@
-"""Sockets on the loopback interface only: socketdev, socketstatus, SocketCreate, SocketBind,
-SocketListen, SocketAccept, SocketConnect, SocketSend, SocketReceive, SocketClose,
-SocketGetStatus; rawbytes with ClearRawBytes and RawBytesLen (DESIGN.md, "Sockets").
+"""Sockets on the loopback interface only, and off unless the user allows an address: socketdev,
+socketstatus, SocketCreate, SocketBind, SocketListen, SocketAccept, SocketConnect, SocketSend,
+SocketReceive, SocketClose, SocketGetStatus; rawbytes with ClearRawBytes and RawBytesLen
+(DESIGN.md, "Sockets").
 
-A blocking call waits in real (wall-clock) time, at most its \\Time and at most the controller's
-``socket_max_wait_s``; the simulated clock then advances by the time waited, and the interrupts
-due in that time fire before the call returns.
+SocketBind and SocketConnect reach only the (address, port) pairs of the controller's
+``allow_sockets`` (``fswgen run --allow-socket HOST:PORT``; none by default): any other stops the
+run with one line naming the option. Every bind and connect tried is recorded
+(``RunResult.socket_attempts``). A blocking call waits in real (wall-clock) time, at most its
+\\Time, the controller's ``socket_max_wait_s`` and what is left of the run's wall-clock budget;
+the simulated clock then advances by the time waited, and the interrupts due in that time fire
+before the call returns.
 """
 from __future__ import annotations
 
@@ -14,7 +19,7 @@ import struct
 import time as time_
 
 from . import runtime as RT
-from .errors import run_error
+from .errors import FatalError, run_error
 from .calls import call_all, values
 from .registry import builtin
 
@@ -26,6 +31,25 @@ _RETRY_S = 0.01           # SocketConnect to a port nobody listens on yet: try a
 
 
 _TIMEOUT = (socket.timeout, BlockingIOError)   # BlockingIOError: a zero wait found nothing
+
+
+def allowed_sockets(specs) -> frozenset:
+    """{(ip, port)} of ``specs``, each "HOST:PORT" or (HOST, PORT) with HOST 127.0.0.1 or localhost;
+    ValueError (one line) for anything else."""
+    out = set()
+    for spec in specs or ():
+        host, port = spec.rsplit(":", 1) if isinstance(spec, str) and ":" in spec else \
+            (spec if isinstance(spec, tuple) and len(spec) == 2 else (None, None))
+        ip = _LOOPBACK.get(str(host).strip().lower())
+        try:
+            p = int(str(port))
+        except ValueError:
+            p = 0
+        if ip is None or not 1 <= p <= 65535:
+            raise ValueError(f"allowed socket {spec!r}: expected 127.0.0.1:PORT or localhost:PORT"
+                             f" (the loopback interface only, PORT 1..65535)")
+        out.add((ip, p))
+    return frozenset(out)
 
 
 def _until(sock, deadline: float):
@@ -143,14 +167,26 @@ def _set(ref, value):
 
 class SocketMixin:
 
-    def _socket_init(self, max_wait_s):
+    def _socket_init(self, max_wait_s, allow=()):
         if not max_wait_s >= 0:
             raise ValueError("socket_max_wait_s must be a time >= 0 s")
         # the longest real wait of one socket call, whatever its \Time (WAIT_MAX included)
         self.socket_max_wait_s = float(max_wait_s)
+        # A program reaches a host's service only where the user allows it: none by default, so
+        # fswgen verify, check and the cell runs never open a connection or a listener.
+        self.socket_allow = allowed_sockets(allow)
 
     def _socket_reset(self):
         self._sockets: list = []
+        self.socket_attempts: list[dict] = []   # every SocketBind / SocketConnect tried, allowed or not
+
+    def _socket_allowed(self, what: str, ip: str, p: int):
+        ok = (ip, p) in self.socket_allow
+        self.socket_attempts.append({"instruction": what, "address": ip, "port": p, "allowed": ok,
+                                     "time_s": self.now / 1e6})
+        if not ok:
+            raise FatalError("ERR_SOCK_UNSPEC", f"{what} {ip}:{p}: sockets are off in this run"
+                                                f" (fswgen run --allow-socket {ip}:{p} allows this one)")
 
     def _socket_close_all(self):
         for s in getattr(self, "_sockets", []):
@@ -228,6 +264,7 @@ class SocketMixin:
         self.io_count += 1
         self._need(s, "created")
         ip, p = self._address(addr), self._port(port)
+        self._socket_allowed("SocketBind", ip, p)
         try:
             s.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
             s.sock.bind((ip, p))
@@ -271,6 +308,7 @@ class SocketMixin:
         self.io_count += 1
         self._need(s, "created", "bound")
         ip, p = self._address(addr), self._port(port)
+        self._socket_allowed("SocketConnect", ip, p)
         wait = self._wait_s(t)
         t0 = time_.monotonic()
         deadline = t0 + wait

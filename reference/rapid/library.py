@@ -29,9 +29,9 @@ class LibraryMixin(lib_motion.MotionMixin, lib_io.SignalsMixin, lib_files.FilesM
                    lib_pendant.PendantMixin, lib_socket.SocketMixin):
     """The run-time part of every library, a base class of VirtualController."""
 
-    def _library_init(self, pendant_answers, socket_max_wait_s: float):
+    def _library_init(self, pendant_answers, socket_max_wait_s: float, allow_sockets=()):
         self._pendant_init(pendant_answers)
-        self._socket_init(socket_max_wait_s)
+        self._socket_init(socket_max_wait_s, allow_sockets)
 
     def _library_reset(self):
         """Every library's state at the start of a run."""

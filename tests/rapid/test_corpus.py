@@ -15,6 +15,8 @@ copied from a run. Directives are comment lines at the top of the first module, 
 - ``load-error`` the program must be refused at load with a message containing this text (no .out);
 - ``answers`` comma-separated pendant answers, used in order (``VirtualController(pendant_answers=...)``);
 - ``file``    a file the run writes (repeatable, comma-separated): its text must equal ``NAME.<file>``;
+- ``sockets`` comma-separated ``127.0.0.1:PORT`` the program may bind or connect to (sockets are off
+  otherwise), as ``fswgen run --allow-socket``;
 - ``di-high`` digital inputs given by the test: ``name FROM TO`` (seconds; the input is 1 for
   FROM <= t < TO, else 0), several separated by ``;`` (the signal is declared with ``signals``).
 
@@ -110,6 +112,7 @@ def test_corpus_program(base, tmp_path):
     vc = VirtualController(prog, files_dir=tmp_path, signals=_signals(d.get("signals", "")),
                            hooks=Hooks(digital_input=_digital_inputs(d.get("di-high", ""))),
                            pendant_answers=answers, socket_max_wait_s=10,
+                           allow_sockets=[a.strip() for a in d.get("sockets", "").split(",") if a.strip()],
                            inputs=_inputs(d.get("inputs", "")))
     out = base.with_suffix(".out")
     if "error" in d:

@@ -295,7 +295,7 @@ TPWrite "status " \\Num:=SocketGetStatus(server);
 def test_rapid_echo_server_and_a_python_client():
     port = free_port()
     vc = VirtualController(prog(ECHO_BODY, ECHO_SERVER + "VAR num port;"), pendant_answers=[str(port)],
-                           socket_max_wait_s=20)
+                           socket_max_wait_s=20, allow_sockets=[f"127.0.0.1:{port}"])
     out = {}
     th = threading.Thread(target=lambda: out.setdefault("r", vc.run()), daemon=True)
     th.start()
@@ -346,7 +346,7 @@ ERROR
   RETURN;
 """
     r = run(body, "VAR socketdev c;\nVAR byte out{3} := [104, 105, 33];\nVAR byte inp{5};\nVAR num n;\nVAR string s;",
-            socket_max_wait_s=10)
+            socket_max_wait_s=10, allow_sockets=[f"127.0.0.1:{port}"])
     th.join(10)
     srv.close()
     assert got == [b"hi"]
@@ -375,7 +375,8 @@ TPWrite t;
 SocketClose s;
 TPWrite "" \\Num:=SocketGetStatus(s);
 """
-    r = run(body, "VAR socketdev s;\nVAR socketdev c;\nVAR socketdev a;\nVAR string t;", socket_max_wait_s=5)
+    r = run(body, "VAR socketdev s;\nVAR socketdev c;\nVAR socketdev a;\nVAR string t;",
+            socket_max_wait_s=5, allow_sockets=[f"127.0.0.1:{port}"])
     # SOCKET_CLOSED 5 (never created), CREATED 1, BOUND 3, LISTENING 4, CONNECTED 2
     assert r.tp_lines == ["5", "1", "3", "4", "2", "abcd", "ef", "5"]
 
@@ -394,7 +395,8 @@ ERROR
   TPWrite "timeout " \\Bool:=ERRNO=ERR_SOCK_TIMEOUT;
   RETURN;
 """
-    r = run(body, "VAR socketdev s;\nVAR socketdev c;\nVAR socketdev a;\nVAR string t;", socket_max_wait_s=5)
+    r = run(body, "VAR socketdev s;\nVAR socketdev c;\nVAR socketdev a;\nVAR string t;",
+            socket_max_wait_s=5, allow_sockets=[f"127.0.0.1:{port}"])
     assert r.tp_lines == ["timeout TRUE"]
     assert r.end_time_s >= 0.2
 
@@ -410,7 +412,7 @@ ERROR
   TPWrite "timeout " \\Bool:=ERRNO=ERR_SOCK_TIMEOUT;
   RETURN;
 """
-    r = run(body, "VAR socketdev s;\nVAR socketdev a;", socket_max_wait_s=0.1)
+    r = run(body, "VAR socketdev s;\nVAR socketdev a;", socket_max_wait_s=0.1, allow_sockets=[f"127.0.0.1:{port}"])
     assert r.tp_lines == ["timeout TRUE"]
     assert r.end_time_s < 60
 
@@ -434,7 +436,8 @@ def test_socket_state_errors():
 
 def test_sockets_left_open_are_closed_at_the_end_of_the_run():
     port = free_port()
-    run(f'SocketCreate s;\nSocketBind s, "127.0.0.1", {port};\nSocketListen s;', "VAR socketdev s;")
+    run(f'SocketCreate s;\nSocketBind s, "127.0.0.1", {port};\nSocketListen s;', "VAR socketdev s;",
+        allow_sockets=[f"127.0.0.1:{port}"])
     with socket.socket() as t:     # the port is free again
         t.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         t.bind(("127.0.0.1", port))
@@ -461,7 +464,7 @@ ClearRawBytes rb;
 TPWrite "" \\Num:=RawBytesLen(rb);
 """
     r = run(body, "VAR socketdev s;\nVAR socketdev c;\nVAR socketdev a;\nVAR string t;\nVAR rawbytes rb;",
-            socket_max_wait_s=5)
+            socket_max_wait_s=5, allow_sockets=[f"127.0.0.1:{port}"])
     assert r.tp_lines == ["5", "2", "12", "0"]
 
 
@@ -480,7 +483,8 @@ ERROR
   SocketReceive a \\Str:=t \\Time:=0;
   TPWrite "not reached";
 """
-    msg = fails(body, "VAR socketdev s;\nVAR socketdev c;\nVAR socketdev a;\nVAR string t;", socket_max_wait_s=5)
+    msg = fails(body, "VAR socketdev s;\nVAR socketdev c;\nVAR socketdev a;\nVAR string t;",
+            socket_max_wait_s=5, allow_sockets=[f"127.0.0.1:{port}"])
     assert "ERR_SOCK_TIMEOUT: no data within 0 s" in msg
 
 
@@ -527,7 +531,8 @@ SocketConnect c, "127.0.0.1", {port} \\Time:=5;
 SocketSend c \\RawData:=rb;
 SocketClose c;
 """
-    run(body, "VAR rawbytes rb;\nVAR socketdev c;", socket_max_wait_s=5)
+    run(body, "VAR rawbytes rb;\nVAR socketdev c;",
+            socket_max_wait_s=5, allow_sockets=[f"127.0.0.1:{port}"])
     conn, _ = srv.accept()
     with conn:
         data = conn.recv(100)

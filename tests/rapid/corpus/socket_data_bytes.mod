@@ -1,4 +1,5 @@
 ! source: RAPID reference manual, SocketSend \Data with \NoOfBytes sends the first bytes of a byte array; SocketReceive \ReadNoOfBytes waits for that many bytes
+! sockets: 127.0.0.1:52845
 MODULE CorpusSocketBytes
   CONST num port := 52845;
   VAR socketdev server;

@@ -1,4 +1,5 @@
 ! source: RAPID reference manual, SocketCreate / SocketBind / SocketListen / SocketAccept / SocketConnect / SocketSend / SocketReceive / SocketClose and SocketGetStatus (SOCKET_CREATED, SOCKET_BOUND, SOCKET_LISTENING, SOCKET_CONNECTED, SOCKET_CLOSED)
+! sockets: 127.0.0.1:52841
 MODULE CorpusSocketEcho
   CONST num port := 52841;
   VAR socketdev server;

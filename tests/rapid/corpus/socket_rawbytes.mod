@@ -1,4 +1,5 @@
 ! source: RAPID reference manual, PackRawBytes / UnpackRawBytes (\Float4, \IntX:=DINT, \Network) and SocketSend / SocketReceive \RawData
+! sockets: 127.0.0.1:52847
 MODULE CorpusSocketRawBytes
   CONST num port := 52847;
   VAR socketdev server;

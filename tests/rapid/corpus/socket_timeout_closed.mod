@@ -1,4 +1,5 @@
 ! source: RAPID reference manual, SocketReceive \Time and errors: no data within the time is ERR_SOCK_TIMEOUT; a connection the peer closed is ERR_SOCK_CLOSED
+! sockets: 127.0.0.1:52843
 MODULE CorpusSocketTimeout
   CONST num port := 52843;
   VAR socketdev server;
