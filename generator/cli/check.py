@@ -48,9 +48,13 @@ def _raw():
 
 def check_modules(texts: list, target: str = "irc5", signals: dict | None = None) -> list:
     """The load errors (RapidSyntaxError and subclasses) of the modules [(text, file)] as one task."""
-    from fswgen.reference.rapid import RapidSyntaxError, parse_module
+    from fswgen.reference.rapid import RapidSyntaxError, check_source_size, parse_module
     from fswgen.reference.rapid.compiler import compile_modules
 
+    try:   # the whole task, before any parsing: a huge module is refused at once
+        check_source_size(texts)
+    except RapidSyntaxError as exc:
+        return [exc]
     errors: list = []
     mods = []
     for text, name in texts:

@@ -28,6 +28,8 @@ def register(sub) -> None:
     r.add_argument("--allow-socket", action="append", default=[], metavar="HOST:PORT",
                    help="let the program bind or connect to this loopback address (127.0.0.1 or localhost;"
                         " repeatable); sockets are off otherwise")
+    r.add_argument("--max-wall-s", type=float, metavar="SECONDS",
+                   help="stop the run after this much real time (default 10 s; socket waits count)")
     r.add_argument("--job", help="run against this job's simulated plant")
     r.add_argument("--files", metavar="DIR",
                    help="folder standing for the controller's file device (default: memory): a folder of its own,"
@@ -108,6 +110,10 @@ def cmd_run(args) -> int:
         if not args.stop_at >= 0:
             raise RunInputError(f"--stop-at {args.stop_at}: expected a time >= 0 s")
         settings["stop_at_s"] = args.stop_at
+    if args.max_wall_s is not None:
+        if not 0 < args.max_wall_s < float("inf"):
+            raise RunInputError(f"--max-wall-s {args.max_wall_s}: expected a time > 0 s")
+        settings["max_wall_s"] = args.max_wall_s
     if args.clearpath is not None:
         settings["clearpath_mode"] = args.clearpath
     if args.answer:

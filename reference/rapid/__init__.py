@@ -20,14 +20,14 @@ from typing import Optional
 from .ast import Module
 from .compiler import Program, compile_module, compile_modules
 from .controller import Hooks, RunResult, VirtualController
-from .errors import (ERRNUM, RapidError, RapidRuntimeError, RapidSemanticError, RapidSyntaxError,
+from .errors import (ERRNUM, InputTooLarge, RapidError, RapidRuntimeError, RapidSemanticError, RapidSyntaxError,
                      UnsupportedConstruct)
-from .parser import parse_module
+from .parser import check_source_size, parse_module
 
 __all__ = ["parse_module", "load_program", "load_program_files", "run_file", "compile_module", "compile_modules",
            "VirtualController", "RunResult", "Hooks",
            "Program", "Module", "RapidError", "RapidSyntaxError", "RapidSemanticError",
-           "UnsupportedConstruct", "RapidRuntimeError", "ERRNUM"]
+           "UnsupportedConstruct", "RapidRuntimeError", "ERRNUM", "InputTooLarge", "check_source_size"]
 
 
 def load_program(text, filename: str = "<rapid>", target: str = "irc5", *,
@@ -47,6 +47,7 @@ def load_program(text, filename: str = "<rapid>", target: str = "irc5", *,
         pairs = [(text, filename)]
     else:
         pairs = list(text)
+    check_source_size(pairs)   # the whole task, before any module is parsed
     mods = []
     for src, name in pairs:
         mod = parse_module(src, name, strict_precedence=strict_precedence)

@@ -33,6 +33,7 @@ from .symbols import CE, Emitter, PSpec, RSig, Sym
 # Local data are allocated per call and calls nest up to the recursion limit, hence the
 # smaller bound; the controller's own limits are memory sizes, not verified here.
 MAX_MODULE_VALUES = 1_000_000
+MAX_TASK_VALUES = 1_000_000   # the module data of every module of the task together
 MAX_LOCAL_VALUES = 10_000
 
 
@@ -124,6 +125,7 @@ class _Shared:
         self.signal_refs: list = []
         self.builtins = registry.routines()
         self.local_records: dict[str, int] = {}   # LOCAL RECORD type -> index of its module
+        self.task_values = 0   # scalar values of the module data of every module (bounded)
 
 
 class Compiler(StatementCompiler, ExpressionCompiler):
@@ -322,7 +324,11 @@ class Compiler(StatementCompiler, ExpressionCompiler):
         n = value_count(t)
         if ctx.routine is None:
             self.module_values += n
+            self.shared.task_values += n
             total, cap, where = self.module_values, MAX_MODULE_VALUES, "the module data"
+            if total <= cap and self.shared.task_values > MAX_TASK_VALUES:
+                total, cap = self.shared.task_values, MAX_TASK_VALUES
+                where = "the module data of the task's modules together"
         else:
             ctx.local_values += n
             total, cap, where = ctx.local_values, MAX_LOCAL_VALUES, f"the local data of {ctx.routine.name}"

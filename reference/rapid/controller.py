@@ -26,6 +26,7 @@ import collections
 import datetime as _dt
 import heapq
 import pathlib
+import time as _time
 from dataclasses import dataclass, field
 from typing import Callable, Optional
 
@@ -44,6 +45,9 @@ from .rtypes import PREDEFINED, copy_value
 # Bounds of one run (settings of VirtualController; see DESIGN.md "Bounds").
 MAX_WRITE_BYTES = 64 * 1024 * 1024   # bytes written to files in one run, all files together
 MAX_FILES = 100                      # files one run creates (disk or memory)
+MAX_WALL_S = 10.0                    # wall-clock seconds one run may take (socket waits included)
+MAX_RECORDS = 200_000                # pendant lines, events, settings, socket attempts one run keeps
+WALL_CHECK_STATEMENTS = 100_000      # the wall clock is read at least every this many statements
 ITIMER_MIN_CYCLIC_S = 0.1            # ITimer period minimum, cyclic (ABB's ITimer page; unverified)
 ITIMER_MIN_SINGLE_S = 0.01           # ITimer \Single / \SingleSafe minimum (same source; unverified)
 
@@ -112,13 +116,21 @@ class VirtualController(LibraryMixin):
                  clearpath_mode: str = "ends_motion", inputs: Optional[dict] = None,
                  signal_bits: Optional[dict] = None, signal_poll_s: float = SIGNAL_POLL_S,
                  pendant_answers: Optional[list] = None, socket_max_wait_s: float = 60.0,
-                 max_files: int = MAX_FILES, allow_sockets=()):
+                 max_files: int = MAX_FILES, allow_sockets=(), max_wall_s: float = MAX_WALL_S,
+                 max_records: int = MAX_RECORDS):
         self.prog = prog
         self.files_dir = pathlib.Path(files_dir) if files_dir is not None else None
         if self.files_dir is not None:   # a folder of its own: never a project, a repository, fswgen
             check_files_folder(self.files_dir)
         # Creating more files than this stops the run: a loop cannot fill a folder.
         self.max_files = int(max_files)
+        # Real time and memory of one run are bounded whatever the program does: a wall-clock
+        # budget (socket waits, long computations between clock advances) and a number of kept
+        # records (tp_lines, event_log, motion_settings, ...); each exceeded stops the run.
+        if not max_wall_s > 0:
+            raise ValueError("max_wall_s must be a time > 0 s")
+        self.max_wall_s = float(max_wall_s)
+        self.max_records = int(max_records)
         self.hooks = hooks or Hooks()
         self.max_us = int(round(max_time_s * 1e6))
         self.stmt_cost = float(trap_statement_cost_s)
@@ -220,7 +232,8 @@ class VirtualController(LibraryMixin):
         ns.update({f"P_{k}": copy_value(v) for k, (t, v) in PREDEFINED.items()})
         ns["_G"] = ns
         ns["_nst"] = 0
-        ns["_nstlim"] = self.max_stmts
+        self._busy_at = self.max_stmts
+        ns["_nstlim"] = min(self.max_stmts, WALL_CHECK_STATEMENTS)
         ns["_errno"] = 0.0
         ns["_intno"] = 0.0
         ns["_new"] = self._new_opaque
@@ -231,6 +244,7 @@ class VirtualController(LibraryMixin):
         if self.input_script:   # without a script AInput/DInput stay the plain readers
             ns["_b_ainput"], ns["_b_dinput"] = self._ainput, self._dinput
         self.ns = ns
+        self._wall_deadline = _time.monotonic() + self.max_wall_s
         exec(prog.code, ns)
         if self.hooks.on_call is not None or self.hooks.on_return is not None:
             self._wrap_calls(ns)
@@ -347,6 +361,7 @@ class VirtualController(LibraryMixin):
             self.halt_us, self.halt_reason = self.max_us, "max_time"
         self.undoing = False
         self.undo_run: list[str] = []
+        self.records_left = self.max_records
         self._library_reset()
 
     def _line_of(self, exc) -> int:
@@ -382,7 +397,7 @@ class VirtualController(LibraryMixin):
                 continue
             if due > self.now:
                 self.now = due
-            ns["_nstlim"] = ns["_nst"] + self.max_stmts
+            self._clock_moved(ns)
             if not rec.single:
                 self.seq += 1
                 heapq.heappush(heap, (due + rec.period_us, self.seq, n, gen))
@@ -401,7 +416,8 @@ class VirtualController(LibraryMixin):
             self._halt()
         if t_end > self.now:  # a wait of zero (WaitTime 0) does not reset the busy-loop guard
             self.now = t_end
-            ns["_nstlim"] = ns["_nst"] + self.max_stmts
+            self._clock_moved(ns)
+        self._check_wall()
 
     def _halt(self):
         reason = self.halt_reason
@@ -490,6 +506,33 @@ class VirtualController(LibraryMixin):
     def _b_exit(self):
         raise StopProgram("exit")
 
+    def _clock_moved(self, ns):
+        """The busy-loop guard starts again; the loops check the wall clock on the way."""
+        self._busy_at = ns["_nst"] + self.max_stmts
+        ns["_nstlim"] = min(self._busy_at, ns["_nst"] + WALL_CHECK_STATEMENTS)
+
     def _b_busy(self):
-        raise FatalError("ERR_BUSYLOOP", f"more than {self.max_stmts} statements without the "
-                                         f"clock advancing (a loop without wait?)")
+        """Called by a loop (or GOTO) when the statement counter passes _nstlim: the busy-loop
+        guard, or a reading of the wall clock every WALL_CHECK_STATEMENTS statements."""
+        ns = self.ns
+        if ns["_nst"] > self._busy_at:
+            raise FatalError("ERR_BUSYLOOP", f"more than {self.max_stmts} statements without the "
+                                             f"clock advancing (a loop without wait?)")
+        self._check_wall()
+        ns["_nstlim"] = min(self._busy_at, ns["_nst"] + WALL_CHECK_STATEMENTS)
+
+    def wall_left_s(self) -> float:
+        """Real seconds left of the run's wall-clock budget (a socket wait takes at most this)."""
+        return max(0.0, self._wall_deadline - _time.monotonic())
+
+    def _check_wall(self):
+        if _time.monotonic() > self._wall_deadline:
+            raise FatalError("ERR_BUDGET", f"the run took more than {self.max_wall_s:g} s of real time (max_wall_s;"
+                                           f" fswgen run --max-wall-s)")
+
+    def _count_record(self):
+        """One more kept record (a pendant line, an event, a setting, a socket attempt)."""
+        self.records_left -= 1
+        if self.records_left < 0:
+            raise FatalError("ERR_BUDGET", f"the run keeps more than {self.max_records} pendant lines, events and"
+                                           f" settings (max_records)")

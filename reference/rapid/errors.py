@@ -25,6 +25,13 @@ class RapidSemanticError(RapidSyntaxError):
     kind = "semantic error"
 
 
+class InputTooLarge(RapidSyntaxError):
+    """A program larger than the interpreter loads (characters, tokens, statements), refused before
+    parsing so that the refusal is quick whatever the size."""
+
+    kind = "too large"
+
+
 class UnsupportedConstruct(RapidSyntaxError):
     """Valid (or plausible) RAPID that this interpreter does not execute."""
 

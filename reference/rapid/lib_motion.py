@@ -194,6 +194,7 @@ class MotionMixin:
 
     # ---------------------------------------------------------------- motion settings
     def _setting_record(self, name: str, fname: str, line: int, **args):
+        self._count_record()
         self.motion_settings.append({"instruction": name, **args, "time_s": self.now / 1e6,
                                      "file": fname, "line": line})
 

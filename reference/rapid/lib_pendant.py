@@ -84,9 +84,11 @@ class PendantMixin:
         self.tp_erases_s: list[float] = []   # TPErase: the simulated times the screen was cleared
 
     def _b_tperase(self):
+        self._count_record()
         self.tp_erases_s.append(self.now / 1e6)
 
     def _tp_line(self, line: str):
+        self._count_record()
         self.tp_lines.append(line)
         if self.hooks.tpwrite is not None:
             self.hooks.tpwrite(line)

@@ -182,6 +182,7 @@ class SocketMixin:
 
     def _socket_allowed(self, what: str, ip: str, p: int):
         ok = (ip, p) in self.socket_allow
+        self._count_record()
         self.socket_attempts.append({"instruction": what, "address": ip, "port": p, "allowed": ok,
                                      "time_s": self.now / 1e6})
         if not ok:
@@ -211,11 +212,12 @@ class SocketMixin:
         self._sockets.append(s)
 
     def _wait_s(self, t) -> float:
-        """Real seconds a call may wait: its \\Time (default 60 s), at most socket_max_wait_s."""
+        """Real seconds a call may wait: its \\Time (default 60 s), at most socket_max_wait_s and
+        what is left of the run's wall-clock budget (when that is gone, the run stops after the wait)."""
         t = DEFAULT_TIME_S if t is RT.ABSENT else t
         if not t >= 0:
             raise run_error("ERR_ARGVALERR", f"\\Time {t:g} s")
-        return min(t, self.socket_max_wait_s)
+        return min(t, self.socket_max_wait_s, self.wall_left_s())
 
     def _waited(self, t0: float):
         """The simulated clock advances by the wall time a socket call waited."""

@@ -209,6 +209,7 @@ class SystemMixin:
 
     def _log_event(self, kind, number, header, reasons):
         self.io_count += 1
+        self._count_record()
         self.event_log.append({"number": number, "type": kind, "header": header,
                                "reason": [r for r in reasons if r is not RT.ABSENT],
                                "time_s": self.now / 1e6})

@@ -9,9 +9,42 @@ import lark
 from lark import Token, Transformer, v_args
 
 from . import ast as A
-from .errors import RapidSyntaxError, UnsupportedConstruct
+from .errors import InputTooLarge, RapidSyntaxError, UnsupportedConstruct
 
 _GRAMMAR = Path(__file__).with_name("rapid.lark")
+
+# What one task may be before it is parsed (DESIGN.md, "Bounds"): parsing and compiling cost about
+# 30-70 us and some kB per token, so a size in characters alone does not bound them. A generated
+# weld module is 17,000 characters, 2,300 tokens, 270 statements.
+MAX_SOURCE_CHARS = 1 << 20     # characters of the task's modules together
+MAX_TOKENS = 50_000            # tokens (names, numbers, strings, signs; comments not counted)
+MAX_STATEMENTS = 10_000        # statements and declarations (each ends with ';')
+_TOKEN = re.compile(r'"(?:[^"\n]|"")*"?|![^\n]*|[A-Za-z_]\w*|\d[\w.]*|\S')
+
+
+def check_source_size(pairs, max_chars: int = MAX_SOURCE_CHARS, max_tokens: int = MAX_TOKENS,
+                      max_statements: int = MAX_STATEMENTS) -> None:
+    """InputTooLarge (one line naming the file and line) unless the modules [(text, file)] of one
+    task are within the caps, counted together; a scan in linear time, before any parsing."""
+    chars = tokens = statements = 0
+    for text, name in pairs:
+        chars += len(text)
+        if chars > max_chars:
+            raise InputTooLarge(name, 1, 1, f"the task's modules hold more than {max_chars} characters"
+                                            f" (this one {len(text)}): the interpreter's limit (max_chars)")
+    for text, name in pairs:
+        for m in _TOKEN.finditer(text):
+            tok = m.group()
+            if tok[0] == "!":
+                continue
+            tokens += 1
+            statements += tok == ";"
+            if tokens > max_tokens or statements > max_statements:
+                what = (f"{max_tokens} tokens (max_tokens)" if tokens > max_tokens
+                        else f"{max_statements} statements (max_statements)")
+                raise InputTooLarge(name, text.count("\n", 0, m.start()) + 1, 1,
+                                    f"the task's modules hold more than {what}: the interpreter's limit,"
+                                    f" checked before parsing")
 
 
 @functools.lru_cache(maxsize=1)
@@ -57,7 +90,9 @@ def _found(tok) -> str:
 
 
 def parse_module(text: str, filename: str = "<rapid>", strict_precedence: bool = True) -> A.Module:
-    """Parse one RAPID module; raises RapidSyntaxError / UnsupportedConstruct (one line)."""
+    """Parse one RAPID module; raises RapidSyntaxError / UnsupportedConstruct / InputTooLarge (one
+    line)."""
+    check_source_size([(text, filename)])
     try:
         tree = _parser().parse(text)
     except lark.exceptions.UnexpectedCharacters as e:
