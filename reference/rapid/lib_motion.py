@@ -106,19 +106,31 @@ def _searchl(c, ctx, node, sig, bound):
 
 
 
+def _no_conc(gen):
+    """A motion generator that refuses \\Conc by name: the instructions after a \\Conc motion run
+    while the robot moves, which this interpreter (every motion returns when done) does not model,
+    so accepting the switch would change what the program does without saying so."""
+    def checked(c, ctx, node, sig, bound):
+        for p, b in zip(sig.params, bound):
+            if p.name.lower() == "conc" and b is not None:
+                c.not_supported(node, f"{sig.name} \\Conc")
+        return gen(c, ctx, node, sig, bound)
+    return checked
+
+
 # ---------------------------------------------------------------- declarations
 _MOVE = ("robtarget ToPoint, speeddata Speed, zonedata Zone, tooldata Tool, \\wobjdata WObj, "
          "\\switch Corr, \\num V, \\num T, \\switch Conc")
 _MOVE_ARGS = ("topoint", "speed", "zone", "tool", "wobj", "corr", "v", "t")
-builtin("MoveL", "instruction", _MOVE, code=call("_b_movel", *_MOVE_ARGS), errors=("ERR_ARGVALERR",))
-builtin("MoveJ", "instruction", _MOVE, code=call("_b_movej", *_MOVE_ARGS), errors=("ERR_ARGVALERR",))
+builtin("MoveL", "instruction", _MOVE, code=_no_conc(call("_b_movel", *_MOVE_ARGS)), errors=("ERR_ARGVALERR",))
+builtin("MoveJ", "instruction", _MOVE, code=_no_conc(call("_b_movej", *_MOVE_ARGS)), errors=("ERR_ARGVALERR",))
 builtin("MoveC", "instruction", "robtarget CirPoint, robtarget ToPoint, speeddata Speed, zonedata Zone, "
         "tooldata Tool, \\wobjdata WObj, \\switch Corr, \\num V, \\num T, \\switch Conc",
-        code=call("_b_movec", "cirpoint", "topoint", "speed", "tool", "wobj", "corr", "v", "t"),
+        code=_no_conc(call("_b_movec", "cirpoint", "topoint", "speed", "tool", "wobj", "corr", "v", "t")),
         errors=("ERR_ARGVALERR",))
 builtin("MoveAbsJ", "instruction", "jointtarget ToJointPos, speeddata Speed, zonedata Zone, tooldata Tool, "
         "\\wobjdata WObj, \\num V, \\num T, \\switch NoEOffs, \\switch Conc",
-        code=call("_b_kin_moveabsj", "tojointpos", "speed", "tool", "wobj", "t"), errors=("ERR_ARGVALERR",))
+        code=_no_conc(call("_b_kin_moveabsj", "tojointpos", "speed", "tool", "wobj", "t")), errors=("ERR_ARGVALERR",))
 builtin("SearchL", "instruction", "\\switch Stop | \\switch PStop | \\switch SStop | \\switch Sup, signaldi Signal, "
         "\\switch Flanks | \\switch PosFlank | \\switch NegFlank | \\switch HighLevel | "
         "\\switch LowLevel, INOUT robtarget SearchPoint, robtarget ToPoint, \\num ID, "

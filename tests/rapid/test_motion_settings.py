@@ -89,3 +89,11 @@ def test_no_declared_instruction_compiles_to_nothing(rapid, name):
     prog = rapid.load(f"PROC main()\n  {name}{args};\nENDPROC")
     assert f"_b_{name.lower()}(" in prog.source
     assert registry.declared("instruction")[name.lower()].code is not None
+
+
+@pytest.mark.parametrize("stmt", [f"MoveL {to(1)}, v100, fine, tool0 \\Conc;",
+                                  f"MoveJ {to(1)}, v100, z10, tool0 \\Conc;",
+                                  f"MoveAbsJ [[0,0,0,0,0,0],{EXT}] \\NoEOffs, v100, fine, tool0 \\Conc;"])
+def test_conc_is_refused_by_name(rapid, stmt):
+    with pytest.raises(RapidSyntaxError, match=r"unsupported: not supported by this interpreter: Move\w+ \\Conc"):
+        rapid(f"PROC main()\n  {stmt}\nENDPROC")
