@@ -7,6 +7,7 @@ blocks (GOTO).
 """
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 from . import ast as A
@@ -283,7 +284,9 @@ class StatementCompiler:
         vals = None
         if a.isconst and b.isconst and (st is None or st.isconst):
             try:
-                vals = tuple(RT.forvals(a.const, b.const, st.const if st else None))
+                # at most one past the unroll bound: a loop of 1E30 is not counted at load time
+                vals = tuple(itertools.islice(RT.forvals(a.const, b.const, st.const if st else None),
+                                              _FOR_UNROLL_MAX + 1))
             except Exception:   # an error stays a run-time error
                 vals = None
             if vals is not None and len(vals) > _FOR_UNROLL_MAX:
@@ -297,6 +300,7 @@ class StatementCompiler:
             em.emit(ind, f"{it} = ()", s.line)
             self.wrapped(ctx, em, ind, s.line, [f"{it} = _forvals({args})"])
         em.emit(ind, f"for {py} in {it}:", s.line)
+        em.emit(ind + 1, "if _nst > _nstlim: _b_wall()", s.line)   # a long FOR reads the wall clock
         ctx.scopes.append({key: Sym("forvar", s.var, "num", py=py, storage="CONST")})
         ctx.loop_depth += 1
         self.block(ctx, s.body, em, ind + 1)

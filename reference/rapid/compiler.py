@@ -34,6 +34,7 @@ from .symbols import CE, Emitter, PSpec, RSig, Sym
 # smaller bound; the controller's own limits are memory sizes, not verified here.
 MAX_MODULE_VALUES = 1_000_000
 MAX_TASK_VALUES = 1_000_000   # the module data of every module of the task together
+TRACKED_LOCAL_VALUES = 1_000  # a routine with this many local values counts them per active call
 MAX_LOCAL_VALUES = 10_000
 
 
@@ -445,6 +446,10 @@ class Compiler(StatementCompiler, ExpressionCompiler):
                 code = f"[{code}]"
             scope[key] = s
             body.emit(1, f"{s.py} = {code}", d.line)
+        if ctx.local_values >= TRACKED_LOCAL_VALUES:
+            # counted while the call is active (the token's release when the frame ends gives them
+            # back), before they are made: the live local data of the task are bounded
+            body.lines.insert(0, (1, f"_lt_ = _b_locals({ctx.local_values})", r.line))
         # parameter prologue: copy IN aggregates that the routine modifies; box scalars
         for key, s in list(scope.items()):
             if s.kind != "param":

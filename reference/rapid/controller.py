@@ -46,10 +46,23 @@ from .rtypes import PREDEFINED, copy_value
 MAX_WRITE_BYTES = 64 * 1024 * 1024   # bytes written to files in one run, all files together
 MAX_FILES = 100                      # files one run creates (disk or memory)
 MAX_WALL_S = 10.0                    # wall-clock seconds one run may take (socket waits included)
+MAX_LIVE_LOCALS = 1_000_000          # local values of the routines active at once (large locals only)
 MAX_RECORDS = 200_000                # pendant lines, events, settings, socket attempts one run keeps
 WALL_CHECK_STATEMENTS = 100_000      # the wall clock is read at least every this many statements
 ITIMER_MIN_CYCLIC_S = 0.1            # ITimer period minimum, cyclic (ABB's ITimer page; unverified)
 ITIMER_MIN_SINGLE_S = 0.01           # ITimer \Single / \SingleSafe minimum (same source; unverified)
+
+
+class _LocalsToken:
+    """Held by a routine's frame while it runs; its release gives the frame's local values back."""
+    __slots__ = ("vc", "n", "run")
+
+    def __init__(self, vc, n: int):
+        self.vc, self.n, self.run = vc, n, vc.run_number
+
+    def __del__(self):
+        if self.vc.run_number == self.run:   # a frame of an earlier run (kept by a traceback) counts no more
+            self.vc.live_locals -= self.n
 
 
 @dataclass
@@ -117,7 +130,7 @@ class VirtualController(LibraryMixin):
                  signal_bits: Optional[dict] = None, signal_poll_s: float = SIGNAL_POLL_S,
                  pendant_answers: Optional[list] = None, socket_max_wait_s: float = 60.0,
                  max_files: int = MAX_FILES, allow_sockets=(), max_wall_s: float = MAX_WALL_S,
-                 max_records: int = MAX_RECORDS):
+                 max_records: int = MAX_RECORDS, max_live_locals: int = MAX_LIVE_LOCALS):
         self.prog = prog
         self.files_dir = pathlib.Path(files_dir) if files_dir is not None else None
         if self.files_dir is not None:   # a folder of its own: never a project, a repository, fswgen
@@ -131,6 +144,7 @@ class VirtualController(LibraryMixin):
             raise ValueError("max_wall_s must be a time > 0 s")
         self.max_wall_s = float(max_wall_s)
         self.max_records = int(max_records)
+        self.max_live_locals = int(max_live_locals)
         self.hooks = hooks or Hooks()
         self.max_us = int(round(max_time_s * 1e6))
         self.stmt_cost = float(trap_statement_cost_s)
@@ -362,6 +376,8 @@ class VirtualController(LibraryMixin):
         self.undoing = False
         self.undo_run: list[str] = []
         self.records_left = self.max_records
+        self.live_locals = 0
+        self.run_number = getattr(self, "run_number", 0) + 1
         self._library_reset()
 
     def _line_of(self, exc) -> int:
@@ -520,6 +536,20 @@ class VirtualController(LibraryMixin):
                                              f"clock advancing (a loop without wait?)")
         self._check_wall()
         ns["_nstlim"] = min(self._busy_at, ns["_nst"] + WALL_CHECK_STATEMENTS)
+
+    def _b_wall(self):
+        """A FOR loop passed _nstlim: the wall clock is read; a FOR loop is bounded, so the
+        busy-loop guard (which a WHILE or GOTO loop reaches) is not applied here."""
+        self._check_wall()
+        self.ns["_nstlim"] = self.ns["_nst"] + WALL_CHECK_STATEMENTS
+
+    def _b_locals(self, n: int):
+        """A call whose local data hold n values begins: counted until its frame ends."""
+        if self.live_locals + n > self.max_live_locals:
+            raise FatalError("ERR_BUDGET", f"the local data of the routines active at once would hold more than"
+                                           f" {self.max_live_locals} values (max_live_locals; a recursion?)")
+        self.live_locals += n
+        return _LocalsToken(self, n)
 
     def wall_left_s(self) -> float:
         """Real seconds left of the run's wall-clock budget (a socket wait takes at most this)."""

@@ -54,6 +54,7 @@ def test_a_socket_wait_in_a_retry_loop_ends_at_the_wall_clock_budget(tmp_path):
 @pytest.mark.parametrize("body", [
     "WHILE TRUE DO\n      x := x + 1;\n    ENDWHILE",            # never waits, busy guard far away
     "WHILE TRUE DO\n      WaitTime 0.001;\n    ENDWHILE",        # waits for ever in simulated time
+    "FOR i FROM 1 TO 1E30 DO\n      x := x + 1;\n    ENDFOR",      # bounded, but not in a lifetime
 ])
 def test_a_run_that_never_ends_stops_at_the_wall_clock_budget(body):
     src = f"MODULE L\n  VAR num x;\n  PROC main()\n    {body}\n  ENDPROC\nENDMODULE\n"
@@ -61,6 +62,33 @@ def test_a_run_that_never_ends_stops_at_the_wall_clock_budget(body):
                            max_statements_without_wait=10**15)
     with pytest.raises(RapidRuntimeError, match="ERR_BUDGET: the run took more than 0.2 s of real time"):
         vc.run()
+
+
+RECURSION = """MODULE Rec
+  PROC deep(num n)
+    VAR string s{10000};
+    s{1} := "level " + NumToStr(n, 0);
+    deep n + 1;
+  ENDPROC
+  PROC main()
+    deep 1;
+  ENDPROC
+ENDMODULE
+"""
+
+
+def test_the_local_data_of_active_calls_are_bounded():
+    vc = VirtualController(load_program(RECURSION, "rec.mod"), max_live_locals=50_000)
+    with pytest.raises(RapidRuntimeError, match="rec.mod:2: ERR_BUDGET: the local data of the routines active at"
+                                                " once would hold more than 50000 values"):
+        vc.run()
+
+
+def test_local_data_are_given_back_when_a_call_returns():
+    src = RECURSION.replace("    deep n + 1;\n", "    IF n < 3 deep n + 1;\n").replace(
+        "    deep 1;\n", "    FOR k FROM 1 TO 50 DO\n      deep 1;\n    ENDFOR\n    TPWrite \"done\";\n")
+    vc = VirtualController(load_program(src, "rec.mod"), max_live_locals=30_000)
+    assert vc.run().tp_lines == ["done"] and vc.live_locals == 0
 
 
 def test_max_wall_s_must_be_a_time(tmp_path):
@@ -132,3 +160,11 @@ def test_a_generated_module_is_well_within_the_caps():
 
     texts = [(p.read_text(encoding="latin-1"), p.name) for p in sorted(RAPID_OUT.glob("*.mod"))]
     check_source_size(texts, max_tokens=MAX_TOKENS, max_statements=MAX_STATEMENTS)
+
+
+def test_a_huge_constant_for_loop_is_not_unrolled_at_load_time():
+    """Loading once counted the loop's values up to the float32 limit (16.7 million) to decide."""
+    src = ("MODULE F\n  VAR num x;\n  PROC main()\n    FOR i FROM 1 TO 1E30 DO\n      x := x + 1;\n    ENDFOR\n"
+           "  ENDPROC\nENDMODULE\n")
+    prog = load_program(src, "f.mod")
+    assert "_forvals(" in prog.source and len(prog.source) < 10_000
