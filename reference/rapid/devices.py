@@ -113,6 +113,19 @@ def sandboxed_parts(name: str) -> list:
     return parts
 
 
+#: files a program may not create even in its own folder: what makes a folder a project or
+#: configures a tool that runs there (git, pre-commit, direnv read dot files)
+PROJECT_FILES = {"fswgen.toml", "pyproject.toml", "setup.py", "setup.cfg", "conftest.py", "makefile"}
+
+
+def refuse_special_name(parts: list, name: str) -> None:
+    """ERR_FILEOPEN for a new file that is hidden (a component beginning with '.', as .git,
+    .envrc, .pre-commit-config.yaml) or a project file (PROJECT_FILES, any case)."""
+    if any(p.startswith(".") for p in parts) or parts[-1].lower() in PROJECT_FILES:
+        raise run_error("ERR_FILEOPEN", f"cannot create {name!r}: a program creates no hidden file and no"
+                                        f" project file ({parts[-1]!r})")
+
+
 _DIR_FLAGS = os.O_RDONLY | getattr(os, "O_DIRECTORY", 0) | getattr(os, "O_CLOEXEC", 0)
 _NOFOLLOW = getattr(os, "O_NOFOLLOW", 0)
 

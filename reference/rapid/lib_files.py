@@ -15,7 +15,7 @@ import os
 
 from . import runtime as RT
 from .calls import call, call_all, values
-from .devices import check_regular, open_fd_under, open_under, sandboxed_parts
+from .devices import check_regular, open_fd_under, open_under, refuse_special_name, sandboxed_parts
 from .errors import FatalError, run_error
 from .registry import builtin
 
@@ -166,6 +166,8 @@ class FilesMixin:
         if mode == "read":
             return self._open_read(dev, parts, name)
         known = name in self.files_created
+        if not known:
+            refuse_special_name(parts, name)
         if not known and len(self.files_created) >= self.max_files:
             raise FatalError("ERR_FILEOPEN", f"Open {name!r}: one run creates at most {self.max_files} files"
                                              f" (max_files)")

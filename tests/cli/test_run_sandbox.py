@@ -160,3 +160,14 @@ def test_removing_or_renaming_is_refused_by_name(tmp_path, name):
     (tmp_path / "r.mod").write_text(f"MODULE R\n  PROC main()\n    {name} {args};\n  ENDPROC\nENDMODULE\n")
     res = fswgen("run", "r.mod", "--files", "out", cwd=tmp_path)
     assert res.returncode == 2 and f"not supported by this interpreter: {name}" in res.stderr, res.stderr
+
+
+@pytest.mark.parametrize("name", [".git", ".envrc", ".pre-commit-config.yaml", "fswgen.toml", "pyproject.toml",
+                                  "sub/.gitattributes"])
+def test_no_hidden_or_project_file_is_created(tmp_path, name):
+    (tmp_path / "out" / "sub").mkdir(parents=True)
+    (tmp_path / "o.mod").write_text(OVERWRITE.format(name=name, mode="Write"))
+    res = fswgen("run", "o.mod", "--files", "out", cwd=tmp_path)
+    assert res.returncode == 1
+    assert "a program creates no hidden file and no project file" in one_line(res)
+    assert sorted(p.name for p in (tmp_path / "out").rglob("*")) == ["sub"]
