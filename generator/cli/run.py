@@ -181,6 +181,7 @@ def cmd_run(args) -> int:
     print(f"fswgen: {path}: {how} at t = {result.end_time_s:.3f} s ({result.stop_reason}); {traps};"
           f" {result.overruns} trap overrun(s)", file=sys.stderr)
     _print_events(result.event_log)
+    _print_settings(result.motion_settings)
     if result.stopped_from_outside:
         left = [f"{len(result.live_interrupts)} interrupt(s)", f"{len(result.connected_corrections)} connected"
                 f" correction(s)", f"{len(result.open_files)} open file(s)"]
@@ -209,6 +210,15 @@ def _print_events(events: list) -> None:
     for ev in events:
         print(f"fswgen: event {ev['number']} {ev['type']} at t = {ev['time_s']:.3f} s: {ev['header']}: "
               f"{' / '.join(ev['reason'])}", file=sys.stderr)
+
+
+def _print_settings(settings: list) -> None:
+    """The run's VelSet, AccSet, ConfL, ConfJ, SingArea calls: what the robot would do differently."""
+    for s in settings:
+        args = ", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in s.items()
+                         if k not in ("instruction", "time_s", "file", "line"))
+        print(f"fswgen: setting at t = {s['time_s']:.3f} s: {s['instruction']} {args} ({s['file']}:{s['line']})",
+              file=sys.stderr)
 
 
 def _write_run_trace(path: Path, run) -> None:

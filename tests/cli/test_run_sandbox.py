@@ -171,3 +171,13 @@ def test_no_hidden_or_project_file_is_created(tmp_path, name):
     assert res.returncode == 1
     assert "a program creates no hidden file and no project file" in one_line(res)
     assert sorted(p.name for p in (tmp_path / "out").rglob("*")) == ["sub"]
+
+
+def test_run_shows_the_motion_settings_with_their_lines(tmp_path):
+    (tmp_path / "v.mod").write_text("MODULE V\n  PROC main()\n    VelSet 100, 1;\n    ConfL \\Off;\n"
+                                    "  ENDPROC\nENDMODULE\n")
+    res = fswgen("run", "v.mod", cwd=tmp_path)
+    assert res.returncode == 0
+    assert res.stderr.splitlines()[1:] == [
+        "fswgen: setting at t = 0.000 s: VelSet override_pct 100, max_mm_s 1 (v.mod:3)",
+        "fswgen: setting at t = 0.000 s: ConfL mode Off (v.mod:4)"]
