@@ -11,7 +11,7 @@ import ``generator/``; it imports nothing, so that anything may import it.
 
 # --------------------------------------------------------------------------- kinds of module
 #: job.kind; also the value of the log's ``# kind=`` line
-KINDS = ("weld", "steptest")
+KINDS = ("weld", "steptest", "corrtest")
 
 # --------------------------------------------------------------------------- names in the module
 #: the timer TRAP that runs one sample, and the interrupt that connects it to the ITimer
@@ -20,7 +20,7 @@ SAMPLE_INTERRUPT = "ir_sample"
 #: the force sensor's analog input when the job does not name one (robot.force_signal)
 FORCE_SIGNAL_DEFAULT = "aiFswForce"
 #: the entry routine when the job does not name one (robot.entry): this prefix and the module's name
-ENTRY_PREFIX = {"weld": "FswWeld_", "steptest": "FswStep_"}
+ENTRY_PREFIX = {"weld": "FswWeld_", "steptest": "FswStep_", "corrtest": "FswCorr_"}
 
 # --------------------------------------------------------------------------- the log file
 #: the log file's name when the job does not name one (robot.log_file)
@@ -42,6 +42,9 @@ LOG_KEYS = {
              "preview_samples", "initial_depth_mm", "reference"),
     "steptest": ("job", "hash", "module", "generator", "target", "kind", "v_mm_s", "spindle_rpm", "T_s",
                  "initial_depth_mm"),
+    # in air, spindle off: no spindle speed; the test height, the step and its hold instead of a depth
+    "corrtest": ("job", "hash", "module", "generator", "target", "kind", "v_mm_s", "T_s", "height_mm", "step_mm",
+                 "hold_s", "corr_sign"),
 }
 #: after the step test's keys, one line per depth segment n = 1, 2, ...
 STEPTEST_SEGMENT_KEY = "segment_{n}"
@@ -54,14 +57,18 @@ LOG_COLUMNS = {
     "weld": ("k", "t_s", "F_raw_kN", "F_hat_kN", "r_kN", "e1_kN", "e_kN", "u", "d_cmd_mm", "limited", "fault",
              "overruns"),
     "steptest": ("k", "t_s", "F_raw_kN", "d_cmd_mm"),
+    # corr_mm: the commanded offset along the depth (d - D0, + toward the plate by robot.corr_sign);
+    # z_robot_mm: CRobT's z at the start of the sample (whether CRobT includes the path correction is not
+    # documented: logged for the record, never used)
+    "corrtest": ("k", "t_s", "corr_mm", "F_raw_kN", "z_robot_mm"),
 }
 #: columns a reader does without: logs of modules older than these columns (fault came with the guards,
 #: overruns with the late-sample count)
-LOG_OPTIONAL_COLUMNS = {"weld": ("fault", "overruns"), "steptest": ()}
+LOG_OPTIONAL_COLUMNS = {"weld": ("fault", "overruns"), "steptest": (), "corrtest": ()}
 #: the decimals NumToStr writes each column with (a column has the same decimals in both logs)
 LOG_DECIMALS = {
     "k": 0, "t_s": 2, "F_raw_kN": 6, "F_hat_kN": 6, "r_kN": 6, "e1_kN": 6, "e_kN": 6,
-    "u": 4, "d_cmd_mm": 6, "limited": 0, "fault": 0, "overruns": 0,
+    "u": 4, "d_cmd_mm": 6, "limited": 0, "fault": 0, "overruns": 0, "corr_mm": 6, "z_robot_mm": 4,
 }
 #: a logged value is assumed below 1e7 in magnitude when the log line is cut into Write pieces
 LOG_INT_DIGITS = 7
@@ -87,11 +94,13 @@ FAULT_SENSOR_RANGE = 1  # reading outside the sensor's range
 FAULT_SENSOR_FROZEN = 2  # the same reading frozen_samples times in a row (weld only)
 FAULT_FORCE_MAX = 3  # force above force_abort_kN
 FAULT_CORR_MISMATCH = 4  # CorrRead after CorrWrite is not the intended total offset
+FAULT_CONTACT = 5  # in air, a reading this far from the first: contact or a wiring fault (correction test only)
 FAULT_MESSAGES = {
     FAULT_SENSOR_RANGE: "force sensor out of range",
     FAULT_SENSOR_FROZEN: "force sensor frozen",
     FAULT_FORCE_MAX: "force above maximum",
     FAULT_CORR_MISMATCH: "path correction mismatch",
+    FAULT_CONTACT: "force in air (contact or wiring)",
 }
 #: the fault's name in the module's comments
 FAULT_NAMES = {
@@ -99,11 +108,13 @@ FAULT_NAMES = {
     FAULT_SENSOR_FROZEN: "sensor frozen",
     FAULT_FORCE_MAX: "force maximum",
     FAULT_CORR_MISMATCH: "path correction",
+    FAULT_CONTACT: "force in air",
 }
 #: the faults each kind's guards trip
 KIND_FAULTS = {
     "weld": (FAULT_SENSOR_RANGE, FAULT_SENSOR_FROZEN, FAULT_FORCE_MAX, FAULT_CORR_MISMATCH),
     "steptest": (FAULT_SENSOR_RANGE, FAULT_FORCE_MAX, FAULT_CORR_MISMATCH),
+    "corrtest": (FAULT_SENSOR_RANGE, FAULT_CONTACT, FAULT_CORR_MISMATCH),
 }
 
 #: what the module writes on the teach pendant (TPWrite). A text ending in a space is followed
@@ -124,7 +135,6 @@ _SHARED_CONST_DOCS = {
     "D0": "plunge depth at the end of the dwell, mm",
     "DD_MAX": "depth rate limit per sample, mm",
     "F_OFFSET": "kN",
-    "SENSOR_MIN": "guard: a lower reading is a sensor fault, kN",
     "SENSOR_MAX": "guard: a higher reading is a sensor fault, kN",
     "Y_LOGGABLE": "kN: a larger reading does not fit the log line",
     "Y_UNREADABLE": "kN: logged for a reading not a number or not loggable",
@@ -146,9 +156,12 @@ _SHARED_CONST_DOCS = {
     "LOG_FILE": None,
     "LOG_REQUIRED": "no log file: no weld",
 }
+# in air (the correction test) the reading is about 0, what a dead sensor reads: no lower sensor guard there
+_SENSOR_MIN_DOC = {"SENSOR_MIN": "guard: a lower reading is a sensor fault, kN"}
 CONST_DOCS = {
     "weld": {
         **_SHARED_CONST_DOCS,
+        **_SENSOR_MIN_DOC,
         # ControllerParams.literals(), the reference model's constants
         "T_S": "sample period, s (eq. 16)",
         "KF_PHI": "exp(-lambda T), eq. 1",
@@ -183,6 +196,7 @@ CONST_DOCS = {
     },
     "steptest": {
         **_SHARED_CONST_DOCS,
+        **_SENSOR_MIN_DOC,
         "T_S": "sample period, s",
         "F_SCALE": "force = F_SCALE * AInput + F_OFFSET",
         "F_ABORT": "guard: a higher force stops the test, kN",
@@ -191,6 +205,17 @@ CONST_DOCS = {
         "ST_END": None,
         "ST_DEPTH": None,
     },
+}
+CONST_DOCS["corrtest"] = {
+    **_SHARED_CONST_DOCS,
+    "T_S": "sample period, s",
+    "D0": "the test height as a depth: minus the height above the surface, mm",
+    "F_SCALE": "force = F_SCALE * AInput + F_OFFSET",
+    "SENSOR_MAX": "guard: a reading beyond +- this is a sensor fault, kN",
+    "CONTACT": "guard: a reading this far (kN) from the first one in air is contact or a wiring fault",
+    "CT_STEP": "the correction step, mm along the depth",
+    "CT_HOLD": "samples each offset of 0, +CT_STEP, 0, -CT_STEP, 0 is held",
+    "CORR_TOL": "CorrRead this far (mm) from the intended offset is a mismatch",
 }
 #: the weld module's reference data (RefAt), by reference kind
 REFERENCE_CONST_DOCS = {

@@ -140,7 +140,8 @@ def _check_modulecheck_numbers(job: Job) -> None:
 
 def _check_guards(job: Job) -> None:
     g, path = job["guards"], job.path
-    if not g["sensor_min_kN"] < g["force_abort_kN"] <= g["sensor_max_kN"]:
+    # a kind without a force maximum (the correction test in air) has no such order to keep
+    if "force_abort_kN" in g and not g["sensor_min_kN"] < g["force_abort_kN"] <= g["sensor_max_kN"]:
         raise JobError(path, "guards.force_abort_kN",
                        f"must lie in (guards.sensor_min_kN, guards.sensor_max_kN] ="
                        f" ({g['sensor_min_kN']:g}, {g['sensor_max_kN']:g}], got {g['force_abort_kN']:g}")

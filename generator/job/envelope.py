@@ -159,7 +159,11 @@ RULES = (
     Rule("G4", "guards.frozen_samples",
          f"frozen_samples * model.T_s at most {FROZEN_TIME_MAX_S:g} s",
          "a lost sensor stops the weld within a second (frozen_samples = 100 welded 917 samples blind)"),
-    Rule("R1", "model.T_s, steptest.T_s",
+    Rule("C1", "corrtest.height_mm, corrtest.step_mm, robot.plate_tolerance_mm",
+         "the correction test's height at least twice its step plus the plate tolerance (unset: 0)",
+         "the test steps the correction by +-step in a direction not yet known: under either reading the tool"
+         " stays a step or more above the highest plate the fixture may hold"),
+    Rule("R1", "model.T_s, steptest.T_s, corrtest.T_s",
          "at least the target's cyclic ITimer minimum: "
          + ", ".join(f"{t} {m.cyclic_s:g} s" for t, m in ITIMER_MIN_S.items())
          + " (single " + ", ".join(f"{m.single_s:g} s" for m in ITIMER_MIN_S.values()) + "; recalled, unverified)",
@@ -424,6 +428,10 @@ class Envelope:
     force_abort_kN: float | None = None
     frozen_samples: int | None = None
     frozen_time_s: float | None = None  # frozen_samples * T_s: a dead sensor stops the weld within this
+    # a module in air only (the correction test): the tool never nearer the plate than this (C1), and the
+    # largest offset from its test height
+    above_plate_min_mm: float | None = None
+    corr_max_mm: float | None = None
 
 
 def for_job(job) -> Envelope:

@@ -40,11 +40,12 @@ class Limits:
 
 @dataclass(frozen=True)
 class Guards:
-    """[guards]: the sensor range, the force maximum; a weld's frozen-sensor and late-sample guards."""
+    """[guards]: the sensor range, the force maximum; a weld's frozen-sensor and late-sample guards (None: a
+    guard the job's kind does not have)."""
 
-    sensor_min_kN: float
-    sensor_max_kN: float
-    force_abort_kN: float
+    sensor_min_kN: float | None = None  # None in air (the correction test): a dead sensor reads the same
+    sensor_max_kN: float | None = None
+    force_abort_kN: float | None = None
     frozen_samples: int | None = None  # None for a step test
     late_sample_s: float | None = None
 
@@ -264,7 +265,7 @@ class Job:
     def initial_depth_mm(self) -> float:
         """D0, the plunge depth before the traverse; unset where the kind allows it, the kind's default (a step
         test's first segment's depth)."""
-        d0 = self["process"]["initial_depth_mm"]
+        d0 = self["process"].get("initial_depth_mm")  # a kind may not use it at all (the correction test)
         return self.module_kind.default_initial_depth_mm(self) if d0 is None else d0
 
     @property

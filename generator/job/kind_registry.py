@@ -20,6 +20,7 @@ from functools import cache
 BUILTIN_KINDS = {
     "weld": "fswgen.kinds.weld:Weld",
     "steptest": "fswgen.kinds.steptest:StepTest",
+    "corrtest": "fswgen.kinds.corrtest:CorrTest",
 }
 
 

@@ -43,6 +43,9 @@ class ModuleKind:
     period_key: str = ""
     #: the module closes the force loop with the paper's controller: design, robustness and replay apply
     force_controller: bool = False
+    #: the module never takes the tool into the plate (the correction test in air): its cycle has no way out
+    #: of the plate, and verify's envelope is the test height, not the depth limits
+    in_air: bool = False
     #: how guard rules G1/G2 and G3 name the forces the job may reach and is meant to reach
     force_range_text: str = ""
     force_target_text: str = ""

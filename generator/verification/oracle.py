@@ -52,12 +52,15 @@ def text_difference(data: bytes, expected: str) -> TextDifference | None:
 # --------------------------------------------------------------------------- the log
 def expected_meta(job: Job) -> dict[str, str]:
     """The log's ``# key=value`` lines verify checks: which job, which version of it, its process."""
-    return {"job": job.name, "hash": job.source_hash, "kind": job.kind,
+    meta = {"job": job.name, "hash": job.source_hash, "kind": job.kind,
             "v_mm_s": f"{job.v_mm_s:g}", "spindle_rpm": f"{job.spindle_rpm:g}"}
+    # a test in air does not run the spindle, and its log does not claim a speed
+    return {key: value for key, value in meta.items() if key in job.module_kind.log_keys}
 
 
 def plan(job: Job) -> list[dict]:
-    """The five motions of the weld cycle: approach, plunge, sampled traverse, out of the plate, retract."""
+    """The five motions of the weld cycle: approach, plunge, sampled traverse, out of the plate, retract; four
+    for a module in air (ModuleKind.in_air), whose traverse is above the plate: no way out of it."""
     r, wiring = job.robot_path, job.wiring()
     axis, sign = AXES[wiring.corr_axis], wiring.corr_sign
 
@@ -68,13 +71,14 @@ def plan(job: Job) -> list[dict]:
 
     h, d0 = r.approach_height_mm, job.initial_depth_mm
     start, end = r.start_mm, r.end_mm
-    return [
+    out = [
         {"name": "approach", "target_mm": at(start, -sign * h), "v_mm_s": r.travel_speed_mm_s, "corr": False},
         {"name": "plunge", "target_mm": at(start, sign * d0), "v_mm_s": job.plunge_speed_mm_s, "corr": False},
         {"name": "traverse", "target_mm": at(end, sign * d0), "v_mm_s": job.v_mm_s, "corr": True},
         {"name": "out of the plate", "target_mm": at(end, 0.0), "v_mm_s": job.plunge_speed_mm_s, "corr": False},
         {"name": "retract", "target_mm": at(end, -sign * h), "v_mm_s": r.retract_speed_mm_s, "corr": False},
     ]
+    return [m for m in out if m["name"] != "out of the plate"] if job.module_kind.in_air else out
 
 
 def expected_samples(job: Job) -> int:
@@ -136,9 +140,12 @@ def fault_motion_problems(job: Job, run, clearpath_mode: str = "ends_motion", fa
     or at the end of that traverse segment at the latest (the MoveL resumes after StartMove), and
     the tool goes straight up."""
     moves, out = run.moves, []
-    if len(moves) != 5:
-        return [f"{len(moves)} motions after a guard fault, expected approach, plunge, traverse, exit, retract"]
-    exit_, retr = moves[3], moves[4]
+    in_air = job.module_kind.in_air
+    if len(moves) != len(plan(job)):
+        return [f"{len(moves)} motions after a guard fault, expected"
+                f" {', '.join(m['name'] for m in plan(job))}"]
+    # exit_: the first motion after the traverse (in air the retract itself)
+    exit_, retr = moves[3], moves[-1]
     # the retract starts when the traverse really ended (a motion record holds its planned end)
     # (the sampling trap keeps its period until IDelete: the fault is at sample fault_k, not the last)
     traps = run.trap_start_s
@@ -152,7 +159,7 @@ def fault_motion_problems(job: Job, run, clearpath_mode: str = "ends_motion", fa
     height = env.plate_mm - env.sign * job.robot_path.approach_height_mm
     if abs(retr["target_mm"][env.axis] - height) > 1e-3:
         out.append(f"retract to {retr['target_mm'][env.axis]:.4g} mm along {env.axis_name}, expected {height:.4g}")
-    if abs(exit_["target_mm"][env.axis] - env.plate_mm) > 1e-3:
+    if not in_air and abs(exit_["target_mm"][env.axis] - env.plate_mm) > 1e-3:
         out.append(f"out of the plate to {exit_['target_mm'][env.axis]:.4g} mm along {env.axis_name},"
                    f" expected the surface {env.plate_mm:.4g}")
     return out
@@ -177,6 +184,8 @@ class Envelope:
     axis: int
     axis_name: str
     sign: int  # corr_sign: deeper = sign * axis
+    above_plate_min_mm: float | None = None  # a module in air: the tool never nearer the plate than this
+    corr_max_mm: float | None = None  # a module in air: the largest offset from its test height D0
 
     def depth_below_plate_mm(self, p) -> float:
         return (p[self.axis] - self.plate_mm) * self.sign
@@ -188,7 +197,8 @@ def envelope(job: Job) -> Envelope:
     env = safety_envelope.for_job(job)
     axis = next(i for i, c in enumerate(env.into_plate) if c)
     return Envelope(env.depth_min_mm, env.depth_max_mm, env.depth_step_max_mm, env.depth_rate_mm_s, env.T_s,
-                    env.plate_z_mm if axis == 2 else env.start_mm[axis], axis, "xyz"[axis], int(env.into_plate[axis]))
+                    env.plate_z_mm if axis == 2 else env.start_mm[axis], axis, "xyz"[axis], int(env.into_plate[axis]),
+                    env.above_plate_min_mm, env.corr_max_mm)
 
 
 #: float32 rounding of a depth (ulp 4.8e-7 at 4.8 mm) through the offset the module writes, mm
@@ -204,6 +214,8 @@ def envelope_problems(job: Job, run, log, slack_mm: float = 0.0) -> list[tuple[s
     depth rate, out of the plate and up without moving sideways. slack_mm: the CorrRead tolerance, for a
     robot whose CorrWrite reading is not the job's (the tool may stray that far before the check trips)."""
     env = envelope(job)
+    if env.above_plate_min_mm is not None:
+        return air_envelope_problems(job, env, run, slack_mm)
     out: list[tuple[str, int | None, str, str]] = []
 
     def bad(what: str, k, got: str, want: str) -> None:
@@ -251,4 +263,41 @@ def envelope_problems(job: Job, run, log, slack_mm: float = 0.0) -> list[tuple[s
         for m, what in ((exit_, "out of the plate"), (retr, "retract")):
             if any(abs(m["target_mm"][i] - m["start_mm"][i]) > 1e-3 for i in range(3) if i != env.axis):
                 bad(what, None, f"sideways to {_xyz(m['target_mm'])} from {_xyz(m['start_mm'])}", "straight up")
+    return out
+
+
+def air_envelope_problems(job: Job, env: Envelope, run, slack_mm: float = 0.0) -> list[tuple[str, int | None, str,
+                                                                                             str]]:
+    """The envelope of a module in air (the correction test): the applied depth within corr_max_mm of D0 and each
+    sample's step within the rate, the tool never nearer the plate than above_plate_min_mm (at a sample or at the
+    end of a motion), the way down within the depth rate, the retract straight up."""
+    out: list[tuple[str, int | None, str, str]] = []
+    tol = _DEPTH_ROUNDING_MM + slack_mm
+    d0, prev = job.initial_depth_mm, job.initial_depth_mm
+    for k, d in enumerate(run.depth_at_sample_end_mm):
+        if not abs(d - d0) <= env.corr_max_mm + tol:
+            out.append(("offset", k, f"{d - d0:.7g} mm", f"within +-{env.corr_max_mm:g} mm of the test height"))
+            break
+        if not abs(d - prev) <= env.step_max_mm + tol:
+            out.append(("depth step", k, f"{d - prev:.7g} mm", f"at most {env.step_max_mm:.7g} mm per sample"))
+            break
+        prev = d
+    lowest = env.above_plate_min_mm - tol
+    points = [(k, p, "") for k, p in enumerate(run.tcp_at_sample_mm)]
+    points += [(None, m["target_mm"], " at the end of a motion") for m in run.moves]
+    for k, p, where in points:
+        above = -env.depth_below_plate_mm(p)
+        if not above >= lowest:
+            out.append(("tool near the plate", k, f"{above:.7g} mm above it{where}",
+                        f"at least {env.above_plate_min_mm:g} mm"))
+            break
+    moves = run.moves
+    if len(moves) >= 2 and not moves[1]["v_mm_s"] <= f32(env.depth_rate_mm_s):
+        out.append(("down to the test height", None, f"{moves[1]['v_mm_s']:g} mm/s",
+                    f"at most {env.depth_rate_mm_s:g} mm/s"))
+    if len(moves) == 4:
+        retr = moves[3]
+        if any(abs(retr["target_mm"][i] - retr["start_mm"][i]) > 1e-3 for i in range(3) if i != env.axis):
+            out.append(("retract", None, f"sideways to {_xyz(retr['target_mm'])} from {_xyz(retr['start_mm'])}",
+                        "straight up"))
     return out

@@ -20,7 +20,7 @@ from fswgen.reference import module_contract as contract
 from fswgen.reference.cell import FaultySensor, RecordedForce, run_cell
 from fswgen.reference.f32 import f32
 from fswgen.reference.module_contract import (
-    CORR_TOL_MM, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, Y_LOGGABLE_KN,
+    CORR_TOL_MM, FAULT_CONTACT, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, Y_LOGGABLE_KN,
 )
 from fswgen.reference.tracking_controller import fault_pendant_lines
 from fswgen.verification import oracle
@@ -333,6 +333,33 @@ def steptest_guard_cases(job: Job) -> list[GuardCase]:
     return cases
 
 
+def corrtest_guard_cases(job: Job) -> list[GuardCase]:
+    """A correction test's readings in air from t = 2 s: 3 N beyond and inside the contact threshold either side
+    of the first reading, beyond the sensor's range either side, NaN and the largest loggable reading."""
+    eps, smax = 0.003, job.guards.sensor_max_kN
+    contact = job.kind_section["contact_kN"]
+    wiring = job.wiring()
+
+    def first_force(seed):
+        plant = job.plant(seed)
+        plant.reset(wiring.depth0_mm)
+        return plant.measure_kN()
+
+    def reading(x, relative=False):
+        def make(seed):
+            at = first_force(seed) + x / wiring.force_scale_kN_per_V if relative else x
+            return FaultySensor(job.plant(seed), round(2.0 / job.T_s), at)
+        return make
+
+    cases = [GuardCase(f"reading {x:g} kN", reading(x), FAULT_SENSOR_RANGE) for x in (smax + eps, -smax - eps)]
+    for x in (contact + eps, contact - eps, -contact - eps):
+        code = FAULT_CONTACT if abs(x) > contact else FAULT_NONE
+        cases.append(GuardCase(f"reading the first {x:+g} kN", reading(x, relative=True), code))
+    cases.append(GuardCase("reading NaN", reading(math.nan), FAULT_SENSOR_RANGE))
+    cases.append(GuardCase(f"reading {Y_LOGGABLE_KN:g} kN", reading(Y_LOGGABLE_KN), FAULT_SENSOR_RANGE))
+    return cases
+
+
 class Guards(Stage):
     name = "guard"
     case_of = "guard cases"
@@ -492,6 +519,12 @@ WELD_STAGES = StageList("weld", (
 STEPTEST_STAGES = StageList("steptest", (
     GENERATED_TEXT, REPLAY, CLOSED_LOOP, FITNESS, STOP_MID_TRAVERSE, OTHER_CORR_READING,
     Guards(steptest_guard_cases),
+))
+
+# the correction test in air: no force loop, so no float64 model and no late-sample count to compare
+CORRTEST_STAGES = StageList("corrtest", (
+    GENERATED_TEXT, REPLAY, CLOSED_LOOP, FITNESS, STOP_MID_TRAVERSE, OTHER_CORR_READING,
+    Guards(corrtest_guard_cases),
 ))
 
 

@@ -60,7 +60,7 @@ def test_a_job_holds_its_kind_and_the_kind_decides_what_the_job_reads(name):
 
 
 def test_the_job_refuses_a_kind_no_one_registered():
-    with pytest.raises(JobError, match="job.kind: must be one of weld, steptest; got 'adaptive'"):
+    with pytest.raises(JobError, match="job.kind: must be one of weld, steptest, corrtest; got 'adaptive'"):
         weld_with(job={"kind": "adaptive"})
 
 
