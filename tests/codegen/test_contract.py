@@ -52,6 +52,7 @@ MODULES = {p.name: p.read_text() for p in sorted(RAPID_OUT.glob("*.mod"))}
 MODULES.update({
     "weld incremental": _variant("fig7_constant", lambda r: r.update(robot=INCREMENTAL)),
     "steptest incremental": _variant("steptest_run1", lambda r: r.update(robot=INCREMENTAL)),
+    "corrtest incremental": _variant("corrtest", lambda r: r["robot"].update(INCREMENTAL)),
     "triangle": _variant("fig9_sine", lambda r: r.update(reference={
         "kind": "triangle", "mean_kN": 3.6, "amplitude_kN": 0.4, "frequency_Hz": 0.1})),
     "table": _variant("fig9_sine", lambda r: r.update(reference={
@@ -91,7 +92,7 @@ def test_contract_is_consistent():
         assert set(contract.LOG_OPTIONAL_COLUMNS[kind]) <= set(columns)
     assert set(contract.LOG_DECIMALS) == {c for cols in contract.LOG_COLUMNS.values() for c in cols}
     assert set(contract.PROVENANCE_KEYS) <= set(contract.LOG_KEYS["weld"]) & set(contract.LOG_KEYS["steptest"])
-    assert set(contract.FAULT_MESSAGES) == set(contract.FAULT_NAMES) == set(contract.KIND_FAULTS["weld"])
+    assert set(contract.FAULT_MESSAGES) == set(contract.FAULT_NAMES) == set().union(*contract.KIND_FAULTS.values())
     assert contract.FAULT_NONE not in contract.FAULT_MESSAGES
     # the reference model's sample is one weld log line
     assert Sample._fields == contract.LOG_COLUMNS["weld"]
@@ -99,7 +100,7 @@ def test_contract_is_consistent():
 
 # --------------------------------------------------------------------------- the modules
 def test_constant_comments_are_the_contracts_and_every_key_is_declared():
-    seen = {"weld": set(), "steptest": set()}
+    seen = {kind: set() for kind in contract.CONST_DOCS}
     seen_ref = {kind: set() for kind in contract.REFERENCE_CONST_DOCS}
     for name, text in MODULES.items():
         keys = dict(_keys(text))
@@ -205,11 +206,14 @@ def test_pendant_texts_appear_in_each_module(name):
 def _short_job(stem: str):
     """The job with a traverse of a few seconds (a step test: two 3 s steps)."""
     raw = copy.deepcopy(_raw(stem))
-    seconds = 5.0
+    seconds, v_mm_s = 5.0, raw.get("process", {}).get("v_mm_s")
     if "steptest" in raw:
         raw["steptest"].update(depth_levels_mm=raw["steptest"]["depth_levels_mm"][:2], durations_s=[3.0, 3.0])
         seconds = 6.5
-    raw.setdefault("robot", {})["end_mm"] = [seconds * raw["process"]["v_mm_s"], 0.0, 0.0]
+    if "corrtest" in raw:  # five phases of 2 s, at the kind's default speed of 2 mm/s
+        raw["corrtest"]["hold_s"] = 2.0
+        seconds, v_mm_s = 10.5, 2.0
+    raw.setdefault("robot", {})["end_mm"] = [seconds * v_mm_s, 0.0, 0.0]
     return validate(raw, JOBS_DIR / f"{stem}.toml")
 
 
@@ -223,7 +227,7 @@ def _run(job, plant=None):
 @pytest.fixture(scope="module")
 def logs():
     out = {}
-    for kind, stem in (("weld", "fig7_constant"), ("steptest", "steptest_run1")):
+    for kind, stem in (("weld", "fig7_constant"), ("steptest", "steptest_run1"), ("corrtest", "corrtest")):
         job = _short_job(stem)
         run = _run(job)
         name = contract.LOG_FILE_DEFAULT.format(job_name=job["job"]["name"])

@@ -120,7 +120,9 @@ def test_log_header_columns_decimals_and_string_lengths():
         text = path.read_text()
         for s in strings_of(text):
             assert len(s) <= 80, (path.name, s)
-        assert '"# hash=' in text and '"# v_mm_s=' in text and '"# spindle_rpm=' in text
+        # the correction test runs in air, spindle off: its log claims no spindle speed
+        spindle = '"# kind=corrtest"' in text or '"# spindle_rpm=' in text
+        assert '"# hash=' in text and '"# v_mm_s=' in text and spindle
     fig7 = (RAPID_OUT / "fig7_constant.mod").read_text()
     assert f'Write log_io, "{",".join(LOG_COLUMNS)}";' in fig7
     assert LOG_COLUMNS == ("k", "t_s", "F_raw_kN", "F_hat_kN", "r_kN", "e1_kN", "e_kN", "u", "d_cmd_mm", "limited",
@@ -392,7 +394,7 @@ def test_cli_generate_check_and_atomicity(tmp_path, capsys):
 def test_cli_generate_check_passes_on_the_committed_modules():
     r = fswgen("generate", "--check", cwd=REPO_ROOT)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert "16 module(s)" in r.stdout
+    assert "17 module(s)" in r.stdout
 
 
 def test_cli_bad_job_exit_2_one_line(tmp_path):

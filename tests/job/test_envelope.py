@@ -26,6 +26,7 @@ ROOT = Path(__file__).resolve().parents[2]
 FIG7 = tomllib.loads((JOBS_DIR / "fig7_constant.toml").read_text())
 FIG8 = tomllib.loads((JOBS_DIR / "fig8_steps.toml").read_text())
 STEP1 = tomllib.loads((JOBS_DIR / "steptest_run1.toml").read_text())
+CORR = tomllib.loads((JOBS_DIR / "corrtest.toml").read_text())
 
 # eq. 16 and eq. 6 (the paper's numbers, not the code's): the steady force F(d) = (b1 + b2) / (1 + a1 + a2)
 # * v^alpha w^beta * d^gamma, at Fig. 7's 2.18 mm/s, 1810 rpm and Fig. 8's 2.6 mm/s, 1600 rpm
@@ -120,6 +121,9 @@ FINDINGS = [
     ("tool v1000", job_with(FIG7, robot={"tool": "v1000"}), "robot.tool", "I1"),
     # crashes: q_ratio in the steady-state gain
     ("q_ratio 4.2e16", job_with(FIG7, filter={"q_ratio": 4.2e16}), "filter.q_ratio", "N4"),
+    # the correction test in air: a step that could reach the plate under the wrong reading
+    ("correction test below twice its step", job_with(CORR, corrtest={"height_mm": 3.0, "step_mm": 2.0}),
+     "corrtest.height_mm", "C1"),
 ]
 
 
@@ -227,7 +231,8 @@ def test_shipped_jobs_are_inside_the_envelope(path):
     assert e.T_s >= e.itimer_cyclic_min_s == 0.1
     assert e.plate_z_mm == 0.0 and e.into_plate == (0.0, 0.0, -1.0)
     assert e.depth_step_max_mm == pytest.approx(0.5 * 0.1)  # 0.5 mm/s at 0.1 s
-    assert e.below_plate_max_mm == 4.8 and e.path_length_mm == 200.0
+    # the correction test runs 40 mm of the path: its five phases of 3 s at 2 mm/s and a margin
+    assert e.below_plate_max_mm == 4.8 and e.path_length_mm == (40.0 if e.kind == "corrtest" else 200.0)
     assert e.plunge_speed_max_mm_s == e.retract_in_plate_speed_max_mm_s == 0.5
     if e.kind == "weld":
         assert e.frozen_time_s == pytest.approx(1.0)  # 10 samples of 0.1 s
@@ -351,6 +356,12 @@ BOUNDARIES = [
      job_with(FIG7, robot={"tool": "tFsw", "wobj": "TFSW"})),
     ("I1", "robot.tool", job_with(FIG7, job={"target": "s4c"}, robot={"log_device": "ram1disk:", "tool": "t" * 16}),
      job_with(FIG7, job={"target": "s4c"}, robot={"log_device": "ram1disk:", "tool": "t" * 17})),
+    # the correction test's height: twice the step plus the plate tolerance, so that +-step under either
+    # reading of the correction leaves the tool above the highest plate
+    ("C1", "corrtest.height_mm", job_with(CORR, corrtest={"height_mm": 1.0}),
+     job_with(CORR, corrtest={"height_mm": 0.999})),
+    ("C1", "corrtest.height_mm", job_with(CORR, corrtest={"height_mm": 3.0}, robot={"plate_tolerance_mm": 2.0}),
+     job_with(CORR, corrtest={"height_mm": 2.999}, robot={"plate_tolerance_mm": 2.0})),
 ]
 
 

@@ -79,7 +79,8 @@ def test_every_module_in_rapid_out_verifies(module):
         for name, v in rep.float64.items():
             assert v["ok"] and v["max_abs_diff"] <= v["tolerance"], (name, v)
     else:
-        assert rep.kind == "steptest" and rep.float64 == {}
+        # open loop (a step test, the correction test in air): no float64 controller to compare with
+        assert rep.kind in ("steptest", "corrtest") and rep.float64 == {}
 
 
 def test_verify_notices_a_module_generated_from_another_job(tmp_path):
