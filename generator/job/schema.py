@@ -257,7 +257,7 @@ COMMON_SCHEMA["robot"] = {
     "entry": String(None, doc=(
         "the module's entry routine, the one PROC the cell's main program calls (default"
         f" {contract.ENTRY_PREFIX['weld']}<file stem> for a weld, {contract.ENTRY_PREFIX['steptest']}<file stem>"
-        " for a step test)")),
+        f" for a step test, {contract.ENTRY_PREFIX['corrtest']}<file stem> for the correction test)")),
     "standalone": Field(bool, None, doc=(
         "true: the module also has a PROC main that calls the entry routine (a program on its own);"
         " unset or false: no main, the module is loaded beside the cell's main program")),
