@@ -186,12 +186,14 @@ COMMON_SCHEMA: dict[str, dict[str, Field]] = {
     },
 }
 
-# The robot cell: I/O, path correction, weld path, log file (used by both job kinds).
+# The robot cell: I/O, path correction, weld path, log file (used by every job kind).
 # Points are in the work object, on the plate surface (depth 0); the depth goes along
 # corr_axis with corr_sign (-1: deeper = tool moves -z in the work object).
-# Guards of the weld module (issue 6) and of the step test (its sensor range and force maximum,
-# issue 12). Each acts on the scaled force reading y of a sample before it is used; a fault holds
-# the depth, stops the traverse and retracts.
+# Guards: a weld's all four (a lost or saturated sensor must not weld on blind), a step test's
+# sensor range and force maximum (it plunges open loop, so a frozen reading is no fault), the
+# correction test's sensor maximum only (in air a dead sensor reads what a live one does). Each
+# acts on the scaled force reading y of a sample before it is used; a fault holds the depth,
+# stops the traverse and retracts.
 _MACHINE_WHY = "the machine's force maximum, the JR3's axial range; safety envelope {}"
 COMMON_SCHEMA["guards"] = {
     "sensor_min_kN": Number(0.5, lo=0.0, hi=env.MACHINE_FORCE_MAX_KN, lo_open=True,

@@ -142,7 +142,7 @@ JOB_CASES = [
     ("plant slope beyond 45 deg", edit(FIG7, ("offset_kN = 0.6", "offset_kN = 0.6\nsurface_slope_mm_per_mm = 1e300")),
      ["plant.surface_slope_mm_per_mm: must be <= 1"]),
     ("unknown job kind", edit(FIG7, ('[job]\n', '[job]\nkind = "welding"\n')),
-     ["job.kind: must be one of weld, steptest; got 'welding'"]),
+     ["job.kind: must be one of weld, steptest, corrtest; got 'welding'"]),
     ("steptest zero period", add(STEP1, "steptest", "T_s = 0.0"), ["steptest.T_s: must be > 0, got 0"]),
     ("steptest depth outside limits", add(STEP1, "limits", "depth_max_mm = 4.6"),
      ["steptest.depth_levels_mm[2]: 4.716 is outside the depth limits"]),
