@@ -57,7 +57,7 @@ def _rapidchecker(paths, cwd, patched=True):
 
 # rapidchecker (pyparsing) takes 3-4 s of CPU per module: one module of each template runs in the quick
 # suite, the other 14 with the slow tests (python -m pytest runs both)
-FIRST_OF_EACH_TEMPLATE = ("fig7_constant.mod", "steptest_run1.mod")
+FIRST_OF_EACH_TEMPLATE = ("fig7_constant.mod", "steptest_run1.mod", "corrtest.mod")
 
 
 def _accepted_by_rapidchecker(mods, tmp_path):
@@ -66,16 +66,16 @@ def _accepted_by_rapidchecker(mods, tmp_path):
     assert "No RAPID format errors found" in r.stdout
 
 
-def test_rapidchecker_accepts_a_weld_and_a_step_test_module(tmp_path):
+def test_rapidchecker_accepts_a_module_of_each_kind(tmp_path):
     mods = [RAPID_OUT / name for name in FIRST_OF_EACH_TEMPLATE]
-    assert {load_job(p.stem).kind for p in mods} == {"weld", "steptest"}
+    assert {load_job(p.stem).kind for p in mods} == {"weld", "steptest", "corrtest"}
     _accepted_by_rapidchecker(mods, tmp_path)
 
 
 @pytest.mark.slow
 def test_rapidchecker_accepts_every_other_module(tmp_path):
     mods = sorted(RAPID_OUT.glob("*.mod"))
-    assert len(mods) == 16  # 3 paper welds, their 3 robust counterparts, 10 step tests
+    assert len(mods) == 17  # 3 paper welds, their 3 robust counterparts, 10 step tests, the correction test
     assert set(FIRST_OF_EACH_TEMPLATE) <= {p.name for p in mods}
     _accepted_by_rapidchecker([p for p in mods if p.name not in FIRST_OF_EACH_TEMPLATE], tmp_path)
 
