@@ -119,6 +119,17 @@ def compare_run(stage: StageResult, job: Job, run, expected: ReferenceRun, colum
     return log
 
 
+def _log_or_none(text: str | None, name: str):
+    """The run's log, or None when it wrote none or one that cannot be read (a module that logs no sample):
+    the stage reports that as its problem instead of stopping verify."""
+    if text is None:
+        return None
+    try:
+        return parse_log(text, name)
+    except LogError:
+        return None
+
+
 def check_envelope(stage: StageResult, job: Job, run, log, slack_mm: float = 0.0) -> None:
     for what, k, got, want in oracle.envelope_problems(job, run, log, slack_mm):
         stage.add(Mismatch(stage.name, k, f"envelope: {what}", got, want))
@@ -422,7 +433,7 @@ class LateSamples(Stage):
                       trap_time_advances_clock=True)
         expected = ctx.nominal_expected
         text = run.file_text(job.log_file)
-        log = parse_log(text, job.log_file) if text is not None else None
+        log = _log_or_none(text, job.log_file)
         if log is None or len(log) < 2:
             stage.add(Mismatch(stage.name, None, "log", "no samples", "samples"))
             return
@@ -481,7 +492,7 @@ class StopMidTraverse(Stage):
         if res.open_files:
             bad("log file", f"still open: {res.open_files}", "closed")
         text = run.file_text(job.log_file)
-        log = parse_log(text, job.log_file) if text is not None else None
+        log = _log_or_none(text, job.log_file)
         if log is None or len(log) == 0:
             bad("log", "no samples", "the samples until the stop")
             return

@@ -165,3 +165,15 @@ def test_verify_proves_the_shipped_module_and_catches_a_changed_contact_guard(tm
     assert "generated text" in failed
     # the behaviour too: 3 N past the job's threshold no longer stops the mutant
     assert "guard: reading the first +0.303 kN" in failed
+
+
+def test_a_module_that_logs_no_sample_fails_verify_instead_of_stopping_it(tmp_path):
+    shipped = JOBS_DIR.parent.parent / "rapid_out" / "corrtest.mod"
+    text = shipped.read_text()
+    assert text.count("    d_prev := d;\n    LogSample;\n") == 1
+    mutant = tmp_path / "corrtest.mod"
+    mutant.write_text(text.replace("    d_prev := d;\n    LogSample;\n", "    d_prev := d;\n"))
+    rep = verify_module(mutant, JOBS_DIR / "corrtest.toml")
+    assert not rep.behaviour_ok
+    stop = next(s for s in rep.stages if s.name == "stop mid-traverse (UNDO)")
+    assert not stop.ok and stop.first.signal == "log"

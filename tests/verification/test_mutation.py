@@ -480,3 +480,26 @@ def test_gap_mutation_of_fig7_fails_verify(fig7, tmp_path, key):
     site = next(s for s in all_sites if s.key == key)
     assert problem(site.apply(lines), FIG7_JOB, tmp_path) is not None, site.describe(lines)
 
+
+
+# --------------------------------------------------------------------------- the correction test in air
+CORRTEST_JOB = REPO_ROOT / "generator" / "jobs" / "corrtest.toml"
+#: the correction test's mutants that verify passes, by (statement, operator), each with the reason it may
+CORRTEST_SURVIVORS = {
+    ("y := F_SCALE * AInput(aiFswForce) + F_OFFSET;", "+"): "JOB_CONSTANT: the shipped job's F_OFFSET is 0",
+    ("IF NOT (Abs(y) <= SENSOR_MAX) THEN", "<="): "EQUALITY_ONLY: a reading exactly at the sensor maximum",
+    ("IF Abs(y - y_air) > CONTACT fault := 5;", ">"): "EQUALITY_ONLY: a reading exactly CONTACT from the first",
+    ("IF dd > DD_MAX THEN", ">"): "EQUALITY_ONLY: a step of exactly DD_MAX, which the limit leaves as it is",
+    ("ELSEIF dd < -DD_MAX THEN", "<"): "EQUALITY_ONLY: a step of exactly -DD_MAX",
+}
+
+
+def test_every_mutation_of_the_correction_test_is_caught(tmp_path):
+    """The same campaign on the correction test's module (its own stages, its guard cases, its air envelope):
+    every literal and operator mutant fails verify's runs but the documented few."""
+    lines, all_sites = sites(render(load_job(CORRTEST_JOB)))
+    assert len(all_sites) > 100
+    survived = {(lines[s.line].strip(), s.token): s for s in all_sites
+                if s.part not in EQUIVALENT_PARTS and problem(s.apply(lines), CORRTEST_JOB, tmp_path) is None}
+    assert set(survived) <= set(CORRTEST_SURVIVORS), [s.describe(lines) for k, s in survived.items()
+                                                      if k not in CORRTEST_SURVIVORS]
