@@ -193,7 +193,7 @@ def _check_robot(job: Job) -> None:
 def _check_cross(job: Job) -> None:
     path = job.path
     lim = job["limits"]
-    if lim["depth_min_mm"] >= lim["depth_max_mm"]:
+    if "depth_min_mm" in lim and lim["depth_min_mm"] >= lim["depth_max_mm"]:  # a kind in air has no depth limits
         raise JobError(path, "limits.depth_min_mm", f"must be below limits.depth_max_mm ({lim['depth_max_mm']:g})")
     _check_texts(job)
     _check_robot(job)

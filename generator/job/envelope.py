@@ -404,13 +404,13 @@ class Envelope:
     T_s: float  # sample period
     itimer_cyclic_min_s: float
     itimer_single_min_s: float
-    depth_min_mm: float  # the job's limits (inside the paper's)
-    depth_max_mm: float
+    depth_min_mm: float | None  # the job's limits (inside the paper's); None in air (the correction test)
+    depth_max_mm: float | None
     depth_rate_mm_s: float
     depth_step_max_mm: float  # depth_rate_mm_s * T_s: the largest depth change per sample (float64)
     plate_z_mm: float  # the plate surface's z in the work object (the path's z)
     into_plate: tuple  # unit vector in the work object along which the depth grows
-    below_plate_max_mm: float  # the tool tip never lower than plate_z_mm - this (= depth_max_mm)
+    below_plate_max_mm: float | None  # the tool tip never lower than plate_z_mm - this (= depth_max_mm)
     start_mm: tuple
     end_mm: tuple
     path_length_mm: float
@@ -442,9 +442,11 @@ def for_job(job) -> Envelope:
     return Envelope(
         kind=job.kind, target=job["job"]["target"], T_s=T_s,
         itimer_cyclic_min_s=itimer.cyclic_s, itimer_single_min_s=itimer.single_s,
-        depth_min_mm=lim["depth_min_mm"], depth_max_mm=lim["depth_max_mm"], depth_rate_mm_s=lim["depth_rate_mm_s"],
+        # a kind in air has no depth limits (None): its envelope is above_plate_min_mm
+        depth_min_mm=lim.get("depth_min_mm"), depth_max_mm=lim.get("depth_max_mm"),
+        depth_rate_mm_s=lim["depth_rate_mm_s"],
         depth_step_max_mm=job.depth_step_per_sample_mm,
-        plate_z_mm=float(rob["start_mm"][2]), into_plate=INTO_PLATE, below_plate_max_mm=lim["depth_max_mm"],
+        plate_z_mm=float(rob["start_mm"][2]), into_plate=INTO_PLATE, below_plate_max_mm=lim.get("depth_max_mm"),
         start_mm=tuple(float(c) for c in rob["start_mm"]), end_mm=tuple(float(c) for c in rob["end_mm"]),
         path_length_mm=math.dist(rob["start_mm"], rob["end_mm"]), approach_height_mm=rob["approach_height_mm"],
         plunge_speed_max_mm_s=lim["depth_rate_mm_s"], retract_in_plate_speed_max_mm_s=lim["depth_rate_mm_s"],

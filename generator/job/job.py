@@ -27,12 +27,13 @@ _PLANT_RUN_KEYS = ("seconds", "seed", "hypothesis")
 
 @dataclass(frozen=True)
 class Limits:
-    """[limits]: the depth limits and the depth-rate limit (section V), the force model factor."""
+    """[limits]: the depth limits and the depth-rate limit (section V), the force model factor (None: a key the
+    job's kind does not use; the correction test in air uses the depth rate only)."""
 
-    depth_min_mm: float
-    depth_max_mm: float
-    depth_rate_mm_s: float
-    force_model_factor: float | None  # None: unset (fswgen.job.schema.DEFAULT_FORCE_MODEL_FACTOR)
+    depth_min_mm: float | None = None
+    depth_max_mm: float | None = None
+    depth_rate_mm_s: float | None = None
+    force_model_factor: float | None = None  # None: unset (fswgen.job.schema.DEFAULT_FORCE_MODEL_FACTOR)
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)

@@ -40,6 +40,8 @@ class CorrTest(ModuleKind):
     # maximum (the contact guard is far below it) and no frozen-sensor or late-sample guard
     unused_keys = frozenset({("guards", "sensor_min_kN"), ("guards", "force_abort_kN"),
                              ("guards", "frozen_samples"), ("guards", "late_sample_s"),
+                             # above the plate: no depth limits and no model force to bound
+                             ("limits", "depth_min_mm"), ("limits", "depth_max_mm"), ("limits", "force_model_factor"),
                              # D0 is the test height (default_initial_depth_mm): no plunge depth
                              ("process", "initial_depth_mm")})
     # the speed along the path at the test height: slow, the lowest the schema allows. The spindle is off

@@ -231,8 +231,10 @@ def test_shipped_jobs_are_inside_the_envelope(path):
     assert e.T_s >= e.itimer_cyclic_min_s == 0.1
     assert e.plate_z_mm == 0.0 and e.into_plate == (0.0, 0.0, -1.0)
     assert e.depth_step_max_mm == pytest.approx(0.5 * 0.1)  # 0.5 mm/s at 0.1 s
-    # the correction test runs 40 mm of the path: its five phases of 3 s at 2 mm/s and a margin
-    assert e.below_plate_max_mm == 4.8 and e.path_length_mm == (40.0 if e.kind == "corrtest" else 200.0)
+    if e.kind == "corrtest":  # in air: no depth limit; five phases of 3 s at 2 mm/s and a margin of path
+        assert e.below_plate_max_mm is None and e.above_plate_min_mm == 9.5 and e.path_length_mm == 40.0
+    else:
+        assert e.below_plate_max_mm == 4.8 and e.path_length_mm == 200.0
     assert e.plunge_speed_max_mm_s == e.retract_in_plate_speed_max_mm_s == 0.5
     if e.kind == "weld":
         assert e.frozen_time_s == pytest.approx(1.0)  # 10 samples of 0.1 s

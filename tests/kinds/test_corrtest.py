@@ -137,6 +137,7 @@ def test_on_a_robot_whose_corrwrite_adds_the_corrread_check_stops_in_the_first_s
     ({"corrtest": {"height_mm": 25.0}}, "robot.approach_height_mm", "above corrtest.height_mm"),
     ({"process": {"initial_depth_mm": 4.5}}, "process.initial_depth_mm", "not used by a job of kind 'corrtest'"),
     ({"guards": {"sensor_min_kN": 0.5}}, "guards.sensor_min_kN", "not used by a job of kind 'corrtest'"),
+    ({"limits": {"depth_max_mm": 4.8}}, "limits.depth_max_mm", "not used by a job of kind 'corrtest'"),
     ({"robot": {"end_mm": [20.0, 0.0, 0.0]}}, "robot.end_mm", "shorter than the test's 5 phases"),
     ({"robot": {"end_mm": [40.0, 0.0, 0.005]}}, "robot.end_mm", "level path"),
     ({"corrtest": {"hold_s": 1.5, "step_mm": 1.0}}, "corrtest.hold_s", "hold it at least as long again"),
