@@ -18,7 +18,7 @@ from fswgen.project import templates_dir
 from fswgen.reference import module_contract as contract
 from fswgen.reference.f32 import f32
 
-WELD, STEP = "fig7_constant", "steptest_run1"
+WELD, STEP, CORR = "fig7_constant", "steptest_run1", "corrtest"
 RAW_WELD = tomllib.loads((JOBS_DIR / f"{WELD}.toml").read_text())
 
 
@@ -46,7 +46,7 @@ def test_every_contract_kind_is_registered_and_names_itself():
         assert set(kind.own_schema) <= set(kind.sections) and set(kind.simulation_sections) <= set(kind.sections)
 
 
-@pytest.mark.parametrize("name", [WELD, STEP])
+@pytest.mark.parametrize("name", [WELD, STEP, CORR])
 def test_a_job_holds_its_kind_and_the_kind_decides_what_the_job_reads(name):
     job = load_job(name)
     kind = job.module_kind
@@ -70,7 +70,7 @@ def test_a_section_only_another_kind_declares_is_refused():
 
 
 def test_the_module_uses_the_kinds_template_and_log_columns():
-    for name in (WELD, STEP):
+    for name in (WELD, STEP, CORR):
         job = load_job(name)
         text = render(job)
         header = ",".join(job.module_kind.log_columns)
@@ -119,7 +119,7 @@ def test_the_weld_reference_model_in_float64_follows_the_float32_one():
 def test_verify_stages_are_the_kinds_own_and_verify_runs_them():
     from fswgen.verification.stages import stages_for
 
-    for name in (WELD, STEP):
+    for name in (WELD, STEP, CORR):
         job = load_job(name)
         stages = job.module_kind.verify_stages()
         assert stages.kind == job.kind and stages is stages_for(job)
@@ -135,7 +135,7 @@ def test_traverse_segments_are_the_fewest_of_at_most_one_segment_time(end_x, wan
     assert f"CONST num TRAV_N := {n};" in render(job)
 
 
-@pytest.mark.parametrize("name", [WELD, STEP])
+@pytest.mark.parametrize("name", [WELD, STEP, CORR])
 def test_the_depth_step_per_sample_is_one_value_everywhere(name):
     job = load_job(name)
     # 0.5 mm/s at 0.1 s: 0.05 mm per sample (the paper's rate limit, section V)
