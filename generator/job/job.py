@@ -27,12 +27,13 @@ _PLANT_RUN_KEYS = ("seconds", "seed", "hypothesis")
 
 @dataclass(frozen=True)
 class Limits:
-    """[limits]: the depth limits and the depth-rate limit (section V), the force model factor."""
+    """[limits]: the depth limits and the depth-rate limit (section V), the force model factor (None: a key the
+    job's kind does not use; the correction test in air uses the depth rate only)."""
 
-    depth_min_mm: float
-    depth_max_mm: float
-    depth_rate_mm_s: float
-    force_model_factor: float | None  # None: unset (fswgen.job.schema.DEFAULT_FORCE_MODEL_FACTOR)
+    depth_min_mm: float | None = None
+    depth_max_mm: float | None = None
+    depth_rate_mm_s: float | None = None
+    force_model_factor: float | None = None  # None: unset (fswgen.job.schema.DEFAULT_FORCE_MODEL_FACTOR)
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -40,11 +41,12 @@ class Limits:
 
 @dataclass(frozen=True)
 class Guards:
-    """[guards]: the sensor range, the force maximum; a weld's frozen-sensor and late-sample guards."""
+    """[guards]: the sensor range, the force maximum; a weld's frozen-sensor and late-sample guards (None: a
+    guard the job's kind does not have)."""
 
-    sensor_min_kN: float
-    sensor_max_kN: float
-    force_abort_kN: float
+    sensor_min_kN: float | None = None  # None in air (the correction test): a dead sensor reads the same
+    sensor_max_kN: float | None = None
+    force_abort_kN: float | None = None
     frozen_samples: int | None = None  # None for a step test
     late_sample_s: float | None = None
 
@@ -264,7 +266,7 @@ class Job:
     def initial_depth_mm(self) -> float:
         """D0, the plunge depth before the traverse; unset where the kind allows it, the kind's default (a step
         test's first segment's depth)."""
-        d0 = self["process"]["initial_depth_mm"]
+        d0 = self["process"].get("initial_depth_mm")  # a kind may not use it at all (the correction test)
         return self.module_kind.default_initial_depth_mm(self) if d0 is None else d0
 
     @property
