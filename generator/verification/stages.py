@@ -20,7 +20,7 @@ from fswgen.reference import module_contract as contract
 from fswgen.reference.cell import FaultySensor, RecordedForce, run_cell
 from fswgen.reference.f32 import f32
 from fswgen.reference.module_contract import (
-    CORR_TOL_MM, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, Y_LOGGABLE_KN,
+    CORR_TOL_MM, FAULT_CONTACT, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, Y_LOGGABLE_KN,
 )
 from fswgen.reference.tracking_controller import fault_pendant_lines
 from fswgen.verification import oracle
@@ -117,6 +117,17 @@ def compare_run(stage: StageResult, job: Job, run, expected: ReferenceRun, colum
         if a != b:
             stage.add(Mismatch(name, k, f"CorrWrite .{job.wiring().corr_axis}", repr(a), repr(b)))
     return log
+
+
+def _log_or_none(text: str | None, name: str):
+    """The run's log, or None when it wrote none or one that cannot be read (a module that logs no sample):
+    the stage reports that as its problem instead of stopping verify."""
+    if text is None:
+        return None
+    try:
+        return parse_log(text, name)
+    except LogError:
+        return None
 
 
 def check_envelope(stage: StageResult, job: Job, run, log, slack_mm: float = 0.0) -> None:
@@ -333,6 +344,33 @@ def steptest_guard_cases(job: Job) -> list[GuardCase]:
     return cases
 
 
+def corrtest_guard_cases(job: Job) -> list[GuardCase]:
+    """A correction test's readings in air from t = 2 s: 3 N beyond and inside the contact threshold either side
+    of the first reading, beyond the sensor's range either side, NaN and the largest loggable reading."""
+    eps, smax = 0.003, job.guards.sensor_max_kN
+    contact = job.kind_section["contact_kN"]
+    wiring = job.wiring()
+
+    def first_force(seed):
+        plant = job.plant(seed)
+        plant.reset(wiring.depth0_mm)
+        return plant.measure_kN()
+
+    def reading(x, relative=False):
+        def make(seed):
+            at = first_force(seed) + x / wiring.force_scale_kN_per_V if relative else x
+            return FaultySensor(job.plant(seed), round(2.0 / job.T_s), at)
+        return make
+
+    cases = [GuardCase(f"reading {x:g} kN", reading(x), FAULT_SENSOR_RANGE) for x in (smax + eps, -smax - eps)]
+    for x in (contact + eps, contact - eps, -contact - eps):
+        code = FAULT_CONTACT if abs(x) > contact else FAULT_NONE
+        cases.append(GuardCase(f"reading the first {x:+g} kN", reading(x, relative=True), code))
+    cases.append(GuardCase("reading NaN", reading(math.nan), FAULT_SENSOR_RANGE))
+    cases.append(GuardCase(f"reading {Y_LOGGABLE_KN:g} kN", reading(Y_LOGGABLE_KN), FAULT_SENSOR_RANGE))
+    return cases
+
+
 class Guards(Stage):
     name = "guard"
     case_of = "guard cases"
@@ -395,7 +433,7 @@ class LateSamples(Stage):
                       trap_time_advances_clock=True)
         expected = ctx.nominal_expected
         text = run.file_text(job.log_file)
-        log = parse_log(text, job.log_file) if text is not None else None
+        log = _log_or_none(text, job.log_file)
         if log is None or len(log) < 2:
             stage.add(Mismatch(stage.name, None, "log", "no samples", "samples"))
             return
@@ -454,7 +492,7 @@ class StopMidTraverse(Stage):
         if res.open_files:
             bad("log file", f"still open: {res.open_files}", "closed")
         text = run.file_text(job.log_file)
-        log = parse_log(text, job.log_file) if text is not None else None
+        log = _log_or_none(text, job.log_file)
         if log is None or len(log) == 0:
             bad("log", "no samples", "the samples until the stop")
             return
@@ -492,6 +530,12 @@ WELD_STAGES = StageList("weld", (
 STEPTEST_STAGES = StageList("steptest", (
     GENERATED_TEXT, REPLAY, CLOSED_LOOP, FITNESS, STOP_MID_TRAVERSE, OTHER_CORR_READING,
     Guards(steptest_guard_cases),
+))
+
+# the correction test in air: no force loop, so no float64 model and no late-sample count to compare
+CORRTEST_STAGES = StageList("corrtest", (
+    GENERATED_TEXT, REPLAY, CLOSED_LOOP, FITNESS, STOP_MID_TRAVERSE, OTHER_CORR_READING,
+    Guards(corrtest_guard_cases),
 ))
 
 
