@@ -25,8 +25,16 @@ def register(sub) -> None:
     r.add_argument("--answer", action="append", default=[], metavar="VALUE",
                    help="the operator's answer to the next pendant dialog (TPReadFK key 1-5, TPReadNum number,"
                         " UIMsgBox button; repeatable, used in order; <timeout>: no answer)")
+    r.add_argument("--allow-socket", action="append", default=[], metavar="HOST:PORT",
+                   help="let the program bind or connect to this loopback address (127.0.0.1 or localhost;"
+                        " repeatable); sockets are off otherwise")
+    r.add_argument("--max-wall-s", type=float, metavar="SECONDS",
+                   help="stop the run after this much real time (default 10 s; socket waits count)")
     r.add_argument("--job", help="run against this job's simulated plant")
-    r.add_argument("--files", help="folder standing for the controller's file device (default: memory)")
+    r.add_argument("--files", metavar="DIR",
+                   help="folder standing for the controller's file device (default: memory): a folder of its own,"
+                        " never a project or a git repository; the program may create new files there and write"
+                        " only those")
     r.add_argument("--trace", help="write one line per sample (sensor, depth, TCP) to this CSV")
     r.add_argument("--plot", help="plot the weld log like Figs. 7-9 (PNG)")
     r.add_argument("--target", choices=("irc5", "s4c"), help="controller generation (default: the job's, else irc5)")
@@ -102,13 +110,27 @@ def cmd_run(args) -> int:
         if not args.stop_at >= 0:
             raise RunInputError(f"--stop-at {args.stop_at}: expected a time >= 0 s")
         settings["stop_at_s"] = args.stop_at
+    if args.max_wall_s is not None:
+        if not 0 < args.max_wall_s < float("inf"):
+            raise RunInputError(f"--max-wall-s {args.max_wall_s}: expected a time > 0 s")
+        settings["max_wall_s"] = args.max_wall_s
     if args.clearpath is not None:
         settings["clearpath_mode"] = args.clearpath
     if args.answer:
         settings["pendant_answers"] = list(args.answer)
+    if args.allow_socket:
+        from fswgen.reference.rapid.lib_socket import allowed_sockets
+
+        try:
+            settings["allow_sockets"] = sorted(allowed_sockets(args.allow_socket))
+        except ValueError as exc:
+            raise RunInputError(f"--allow-socket: {exc}") from None
     files_dir = Path(args.files) if args.files else None
     made_dir = files_dir is not None and not files_dir.exists()
     if files_dir is not None:
+        from fswgen.reference.rapid.devices import check_files_folder
+
+        check_files_folder(files_dir)   # never a project, a repository or fswgen itself: exit 2
         try:
             files_dir.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
@@ -159,6 +181,7 @@ def cmd_run(args) -> int:
     print(f"fswgen: {path}: {how} at t = {result.end_time_s:.3f} s ({result.stop_reason}); {traps};"
           f" {result.overruns} trap overrun(s)", file=sys.stderr)
     _print_events(result.event_log)
+    _print_settings(result.motion_settings)
     if result.stopped_from_outside:
         left = [f"{len(result.live_interrupts)} interrupt(s)", f"{len(result.connected_corrections)} connected"
                 f" correction(s)", f"{len(result.open_files)} open file(s)"]
@@ -187,6 +210,15 @@ def _print_events(events: list) -> None:
     for ev in events:
         print(f"fswgen: event {ev['number']} {ev['type']} at t = {ev['time_s']:.3f} s: {ev['header']}: "
               f"{' / '.join(ev['reason'])}", file=sys.stderr)
+
+
+def _print_settings(settings: list) -> None:
+    """The run's VelSet, AccSet, ConfL, ConfJ, SingArea calls: what the robot would do differently."""
+    for s in settings:
+        args = ", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in s.items()
+                         if k not in ("instruction", "time_s", "file", "line"))
+        print(f"fswgen: setting at t = {s['time_s']:.3f} s: {s['instruction']} {args} ({s['file']}:{s['line']})",
+              file=sys.stderr)
 
 
 def _write_run_trace(path: Path, run) -> None:

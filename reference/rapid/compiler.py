@@ -33,6 +33,8 @@ from .symbols import CE, Emitter, PSpec, RSig, Sym
 # Local data are allocated per call and calls nest up to the recursion limit, hence the
 # smaller bound; the controller's own limits are memory sizes, not verified here.
 MAX_MODULE_VALUES = 1_000_000
+MAX_TASK_VALUES = 1_000_000   # the module data of every module of the task together
+TRACKED_LOCAL_VALUES = 1_000  # a routine with this many local values counts them per active call
 MAX_LOCAL_VALUES = 10_000
 
 
@@ -124,6 +126,7 @@ class _Shared:
         self.signal_refs: list = []
         self.builtins = registry.routines()
         self.local_records: dict[str, int] = {}   # LOCAL RECORD type -> index of its module
+        self.task_values = 0   # scalar values of the module data of every module (bounded)
 
 
 class Compiler(StatementCompiler, ExpressionCompiler):
@@ -322,7 +325,11 @@ class Compiler(StatementCompiler, ExpressionCompiler):
         n = value_count(t)
         if ctx.routine is None:
             self.module_values += n
+            self.shared.task_values += n
             total, cap, where = self.module_values, MAX_MODULE_VALUES, "the module data"
+            if total <= cap and self.shared.task_values > MAX_TASK_VALUES:
+                total, cap = self.shared.task_values, MAX_TASK_VALUES
+                where = "the module data of the task's modules together"
         else:
             ctx.local_values += n
             total, cap, where = ctx.local_values, MAX_LOCAL_VALUES, f"the local data of {ctx.routine.name}"
@@ -439,6 +446,10 @@ class Compiler(StatementCompiler, ExpressionCompiler):
                 code = f"[{code}]"
             scope[key] = s
             body.emit(1, f"{s.py} = {code}", d.line)
+        if ctx.local_values >= TRACKED_LOCAL_VALUES:
+            # counted while the call is active (the token's release when the frame ends gives them
+            # back), before they are made: the live local data of the task are bounded
+            body.lines.insert(0, (1, f"_lt_ = _b_locals({ctx.local_values})", r.line))
         # parameter prologue: copy IN aggregates that the routine modifies; box scalars
         for key, s in list(scope.items()):
             if s.kind != "param":

@@ -26,11 +26,13 @@ import collections
 import datetime as _dt
 import heapq
 import pathlib
+import time as _time
 from dataclasses import dataclass, field
 from typing import Callable, Optional
 
 from . import runtime as RT
 from .compiler import Program
+from .devices import check_files_folder
 from .errors import (FatalError, RapidRuntimeError, RapidSemanticError, StopProgram, errname,
                      run_error)
 from .lib_io import INPUT_KINDS, SIGNAL_KINDS, SIGNAL_POLL_S
@@ -42,8 +44,25 @@ from .rtypes import PREDEFINED, copy_value
 
 # Bounds of one run (settings of VirtualController; see DESIGN.md "Bounds").
 MAX_WRITE_BYTES = 64 * 1024 * 1024   # bytes written to files in one run, all files together
+MAX_FILES = 100                      # files one run creates (disk or memory)
+MAX_WALL_S = 10.0                    # wall-clock seconds one run may take (socket waits included)
+MAX_LIVE_LOCALS = 1_000_000          # local values of the routines active at once (large locals only)
+MAX_RECORDS = 200_000                # pendant lines, events, settings, socket attempts one run keeps
+WALL_CHECK_STATEMENTS = 100_000      # the wall clock is read at least every this many statements
 ITIMER_MIN_CYCLIC_S = 0.1            # ITimer period minimum, cyclic (ABB's ITimer page; unverified)
 ITIMER_MIN_SINGLE_S = 0.01           # ITimer \Single / \SingleSafe minimum (same source; unverified)
+
+
+class _LocalsToken:
+    """Held by a routine's frame while it runs; its release gives the frame's local values back."""
+    __slots__ = ("vc", "n", "run")
+
+    def __init__(self, vc, n: int):
+        self.vc, self.n, self.run = vc, n, vc.run_number
+
+    def __del__(self):
+        if self.vc.run_number == self.run:   # a frame of an earlier run (kept by a traceback) counts no more
+            self.vc.live_locals -= self.n
 
 
 @dataclass
@@ -86,6 +105,12 @@ class RunResult:
     connected_corrections: list = field(default_factory=list)  # offset [x, y, z] per connected descriptor
     open_files: list = field(default_factory=list)           # names of files still open
     event_log: list = field(default_factory=list)   # ErrWrite / ErrLog messages: DESIGN.md, "Library"
+    # VelSet, AccSet, ConfL, ConfJ, SingArea in the order run: {instruction, its arguments
+    # (override_pct, max_mm_s | acc_pct, ramp_pct | mode), time_s, file, line}: DESIGN.md, "Motion settings"
+    motion_settings: list = field(default_factory=list)
+    tp_erases_s: list = field(default_factory=list)  # TPErase: when the pendant's screen was cleared
+    # every SocketBind / SocketConnect tried: {instruction, address, port, allowed, time_s}
+    socket_attempts: list = field(default_factory=list)
 
 
 class VirtualController(LibraryMixin):
@@ -103,9 +128,23 @@ class VirtualController(LibraryMixin):
                  stop_at_s: Optional[float] = None, undo_on_exit: bool = True,
                  clearpath_mode: str = "ends_motion", inputs: Optional[dict] = None,
                  signal_bits: Optional[dict] = None, signal_poll_s: float = SIGNAL_POLL_S,
-                 pendant_answers: Optional[list] = None, socket_max_wait_s: float = 60.0):
+                 pendant_answers: Optional[list] = None, socket_max_wait_s: float = 60.0,
+                 max_files: int = MAX_FILES, allow_sockets=(), max_wall_s: float = MAX_WALL_S,
+                 max_records: int = MAX_RECORDS, max_live_locals: int = MAX_LIVE_LOCALS):
         self.prog = prog
         self.files_dir = pathlib.Path(files_dir) if files_dir is not None else None
+        if self.files_dir is not None:   # a folder of its own: never a project, a repository, fswgen
+            check_files_folder(self.files_dir)
+        # Creating more files than this stops the run: a loop cannot fill a folder.
+        self.max_files = int(max_files)
+        # Real time and memory of one run are bounded whatever the program does: a wall-clock
+        # budget (socket waits, long computations between clock advances) and a number of kept
+        # records (tp_lines, event_log, motion_settings, ...); each exceeded stops the run.
+        if not max_wall_s > 0:
+            raise ValueError("max_wall_s must be a time > 0 s")
+        self.max_wall_s = float(max_wall_s)
+        self.max_records = int(max_records)
+        self.max_live_locals = int(max_live_locals)
         self.hooks = hooks or Hooks()
         self.max_us = int(round(max_time_s * 1e6))
         self.stmt_cost = float(trap_statement_cost_s)
@@ -149,7 +188,7 @@ class VirtualController(LibraryMixin):
             raise ValueError("clearpath_mode must be 'ends_motion' or 'resumes'")
         # What ClearPath in a trap does to the interrupted motion instruction is unverified.
         self.clearpath_mode = clearpath_mode
-        self._library_init(pendant_answers, socket_max_wait_s)
+        self._library_init(pendant_answers, socket_max_wait_s, allow_sockets)
         self.signals = {}
         for name, kind in (signals or {}).items():
             k = kind.lower()
@@ -207,7 +246,8 @@ class VirtualController(LibraryMixin):
         ns.update({f"P_{k}": copy_value(v) for k, (t, v) in PREDEFINED.items()})
         ns["_G"] = ns
         ns["_nst"] = 0
-        ns["_nstlim"] = self.max_stmts
+        self._busy_at = self.max_stmts
+        ns["_nstlim"] = min(self.max_stmts, WALL_CHECK_STATEMENTS)
         ns["_errno"] = 0.0
         ns["_intno"] = 0.0
         ns["_new"] = self._new_opaque
@@ -218,6 +258,7 @@ class VirtualController(LibraryMixin):
         if self.input_script:   # without a script AInput/DInput stay the plain readers
             ns["_b_ainput"], ns["_b_dinput"] = self._ainput, self._dinput
         self.ns = ns
+        self._wall_deadline = _time.monotonic() + self.max_wall_s
         exec(prog.code, ns)
         if self.hooks.on_call is not None or self.hooks.on_return is not None:
             self._wrap_calls(ns)
@@ -243,13 +284,17 @@ class VirtualController(LibraryMixin):
             overruns=self.overruns, files=self._file_texts(), stop_reason=reason,
             statements=ns["_nst"], max_trap_duration_s=dict(self.max_trap),
             overrun_times_s=self.overrun_times, stopped_from_outside=reason == "outside",
-            undo_handlers_run=list(self.undo_run), event_log=list(self.event_log), **left)
+            undo_handlers_run=list(self.undo_run), event_log=list(self.event_log),
+            motion_settings=list(self.motion_settings), tp_erases_s=list(self.tp_erases_s),
+            socket_attempts=list(self.socket_attempts), **left)
 
     def _stopped_by(self, err: RapidRuntimeError) -> RapidRuntimeError:
         """The error that stopped the run, carrying the event log written up to it (ErrWrite before
         the failure is what a user debugging it needs); files are closed as at the end of a run."""
         self._library_close()
         err.event_log = list(self.event_log)
+        err.socket_attempts = list(self.socket_attempts)   # a refused socket is one of them
+        err.motion_settings = list(self.motion_settings)
         return err
 
     def _wrap_calls(self, ns):
@@ -330,6 +375,9 @@ class VirtualController(LibraryMixin):
             self.halt_us, self.halt_reason = self.max_us, "max_time"
         self.undoing = False
         self.undo_run: list[str] = []
+        self.records_left = self.max_records
+        self.live_locals = 0
+        self.run_number = getattr(self, "run_number", 0) + 1
         self._library_reset()
 
     def _line_of(self, exc) -> int:
@@ -365,7 +413,7 @@ class VirtualController(LibraryMixin):
                 continue
             if due > self.now:
                 self.now = due
-            ns["_nstlim"] = ns["_nst"] + self.max_stmts
+            self._clock_moved(ns)
             if not rec.single:
                 self.seq += 1
                 heapq.heappush(heap, (due + rec.period_us, self.seq, n, gen))
@@ -384,7 +432,8 @@ class VirtualController(LibraryMixin):
             self._halt()
         if t_end > self.now:  # a wait of zero (WaitTime 0) does not reset the busy-loop guard
             self.now = t_end
-            ns["_nstlim"] = ns["_nst"] + self.max_stmts
+            self._clock_moved(ns)
+        self._check_wall()
 
     def _halt(self):
         reason = self.halt_reason
@@ -473,6 +522,47 @@ class VirtualController(LibraryMixin):
     def _b_exit(self):
         raise StopProgram("exit")
 
+    def _clock_moved(self, ns):
+        """The busy-loop guard starts again; the loops check the wall clock on the way."""
+        self._busy_at = ns["_nst"] + self.max_stmts
+        ns["_nstlim"] = min(self._busy_at, ns["_nst"] + WALL_CHECK_STATEMENTS)
+
     def _b_busy(self):
-        raise FatalError("ERR_BUSYLOOP", f"more than {self.max_stmts} statements without the "
-                                         f"clock advancing (a loop without wait?)")
+        """Called by a loop (or GOTO) when the statement counter passes _nstlim: the busy-loop
+        guard, or a reading of the wall clock every WALL_CHECK_STATEMENTS statements."""
+        ns = self.ns
+        if ns["_nst"] > self._busy_at:
+            raise FatalError("ERR_BUSYLOOP", f"more than {self.max_stmts} statements without the "
+                                             f"clock advancing (a loop without wait?)")
+        self._check_wall()
+        ns["_nstlim"] = min(self._busy_at, ns["_nst"] + WALL_CHECK_STATEMENTS)
+
+    def _b_wall(self):
+        """A FOR loop passed _nstlim: the wall clock is read; a FOR loop is bounded, so the
+        busy-loop guard (which a WHILE or GOTO loop reaches) is not applied here."""
+        self._check_wall()
+        self.ns["_nstlim"] = self.ns["_nst"] + WALL_CHECK_STATEMENTS
+
+    def _b_locals(self, n: int):
+        """A call whose local data hold n values begins: counted until its frame ends."""
+        if self.live_locals + n > self.max_live_locals:
+            raise FatalError("ERR_BUDGET", f"the local data of the routines active at once would hold more than"
+                                           f" {self.max_live_locals} values (max_live_locals; a recursion?)")
+        self.live_locals += n
+        return _LocalsToken(self, n)
+
+    def wall_left_s(self) -> float:
+        """Real seconds left of the run's wall-clock budget (a socket wait takes at most this)."""
+        return max(0.0, self._wall_deadline - _time.monotonic())
+
+    def _check_wall(self):
+        if _time.monotonic() > self._wall_deadline:
+            raise FatalError("ERR_BUDGET", f"the run took more than {self.max_wall_s:g} s of real time (max_wall_s;"
+                                           f" fswgen run --max-wall-s)")
+
+    def _count_record(self):
+        """One more kept record (a pendant line, an event, a setting, a socket attempt)."""
+        self.records_left -= 1
+        if self.records_left < 0:
+            raise FatalError("ERR_BUDGET", f"the run keeps more than {self.max_records} pendant lines, events and"
+                                           f" settings (max_records)")
