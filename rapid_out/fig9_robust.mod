@@ -118,7 +118,7 @@ MODULE fig9_robust
   LOCAL VAR num limited;  ! 1 when a limit acted
   LOCAL VAR num y_last;  ! last reading, for the frozen-sensor guard
   LOCAL VAR num n_same;  ! readings equal to the last one, in a row
-  LOCAL VAR num fault;  ! 0, or why the weld stopped: 1 sensor range, 2 sensor frozen, 3 force maximum, 4 path correction
+  LOCAL VAR num fault;  ! 0, or why the weld stopped: 1 sensor range, 2 sensor frozen, 3 force maximum, 4 path correction, 6 run-time error
   LOCAL VAR num overruns;  ! samples that started more than LATE_S late
 
   ! Interrupt, path correction, log file
@@ -290,6 +290,8 @@ MODULE fig9_robust
       TPWrite "FSW: force above maximum at sample " + NumToStr(k, 0);
     CASE 4:
       TPWrite "FSW: path correction mismatch at sample " + NumToStr(k, 0);
+    CASE 6:
+      TPWrite "FSW: run-time error in the sampling trap at sample " + NumToStr(k, 0);
     ENDTEST
     StopMove;
     ClearPath;
@@ -418,5 +420,13 @@ MODULE fig9_robust
     d_prev := d;
     LogSample;
     k := k + 1;
+  ERROR
+    ! A run-time error in the sample (an overflow, say): a TRAP has no caller to pass it
+    ! to, and without a handler the run would stop with the tool in the plate and the
+    ! correction on. The weld ends as a guard ends it: the state of the last sample held
+    ! and logged, the pendant told, the traverse stopped, the tool retracted
+    fault := 6;
+    FaultStop;
+    RETURN;
   ENDTRAP
 ENDMODULE

@@ -63,7 +63,7 @@ MODULE steptest_run3
   LOCAL VAR num d;  ! depth command, mm
   LOCAL VAR num dd;
   LOCAL VAR num d_prev;  ! depth command of the last sample, mm
-  LOCAL VAR num fault;  ! 0, or why the test stopped: 1 sensor range, 3 force maximum, 4 path correction
+  LOCAL VAR num fault;  ! 0, or why the test stopped: 1 sensor range, 3 force maximum, 4 path correction, 6 run-time error
 
   ! Interrupt, path correction, log file
   LOCAL VAR intnum ir_sample;
@@ -208,6 +208,8 @@ MODULE steptest_run3
       TPWrite "FSW: force above maximum at sample " + NumToStr(k, 0);
     CASE 4:
       TPWrite "FSW: path correction mismatch at sample " + NumToStr(k, 0);
+    CASE 6:
+      TPWrite "FSW: run-time error in the sampling trap at sample " + NumToStr(k, 0);
     ENDTEST
     StopMove;
     ClearPath;
@@ -267,5 +269,13 @@ MODULE steptest_run3
     d_prev := d;
     LogSample;
     k := k + 1;
+  ERROR
+    ! A run-time error in the sample (an overflow, say): a TRAP has no caller to pass it
+    ! to, and without a handler the run would stop with the tool in the plate and the
+    ! correction on. The weld ends as a guard ends it: the state of the last sample held
+    ! and logged, the pendant told, the traverse stopped, the tool retracted
+    fault := 6;
+    FaultStop;
+    RETURN;
   ENDTRAP
 ENDMODULE

@@ -22,10 +22,11 @@ from typing import NamedTuple
 
 from fswgen.reference.f32 import f32
 from fswgen.reference.module_contract import (
-    FAULT_CONTACT, FAULT_CORR_MISMATCH, FAULT_NONE, FAULT_SENSOR_RANGE, LOG_COLUMNS, Y_LOGGABLE_KN, Y_UNREADABLE_KN,
+    FAULT_CONTACT, FAULT_CORR_MISMATCH, FAULT_NONE, FAULT_SAMPLE_ERROR, FAULT_SENSOR_RANGE, LOG_COLUMNS, Y_LOGGABLE_KN,
+    Y_UNREADABLE_KN,
 )
 from fswgen.reference.reference_run import ReferenceRun
-from fswgen.reference.tracking_controller import rate_limit_per_sample_mm
+from fswgen.reference.tracking_controller import SampleError, force_reading_f32, rate_limit_per_sample_mm
 
 #: the offsets of the test in units of the step, each held for one phase; the last holds to the path's end
 PHASES = (0, 1, 0, -1, 0)
@@ -92,14 +93,20 @@ def run_corrtest(schedule: CorrSchedule, wiring, plant, samples: int, *, path_he
     plant.reset(wiring.depth0_mm)
     act = Actuator(wiring, corr_reading)
     rows, forces, fault = [], [], None
-    d_prev, y_air = d0, None
+    d_prev, y_air, y, z_robot = d0, None, 0.0, 0.0
     for k in range(samples):
         force = plant.measure_kN()
         forces.append(force)
-        y = f32(f32(scale * f32(wiring.sensor_input(force))) + offset)
-        z_robot = f32(path_height_mm + act.total_mm)
         code = FAULT_NONE
-        if not abs(y) <= smax:
+        try:
+            y = force_reading_f32(scale, offset, wiring.sensor_input(force))
+            z_robot = f32(path_height_mm + act.total_mm)
+        except SampleError:
+            # the TRAP's ERROR handler: the last reading and robot position logged, the offset held
+            code = FAULT_SAMPLE_ERROR
+        if code != FAULT_NONE:
+            pass  # the TRAP's ERROR handler: no guard runs, the last reading is logged
+        elif not abs(y) <= smax:
             code = FAULT_SENSOR_RANGE
             if not abs(y) < f32(Y_LOGGABLE_KN):
                 y = f32(Y_UNREADABLE_KN)

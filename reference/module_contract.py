@@ -95,12 +95,14 @@ FAULT_SENSOR_FROZEN = 2  # the same reading frozen_samples times in a row (weld 
 FAULT_FORCE_MAX = 3  # force above force_abort_kN
 FAULT_CORR_MISMATCH = 4  # CorrRead after CorrWrite is not the intended total offset
 FAULT_CONTACT = 5  # in air, a reading this far from the first: contact or a wiring fault (correction test only)
+FAULT_SAMPLE_ERROR = 6  # a run-time error inside the sampling TRAP (its ERROR handler): an overflow, say
 FAULT_MESSAGES = {
     FAULT_SENSOR_RANGE: "force sensor out of range",
     FAULT_SENSOR_FROZEN: "force sensor frozen",
     FAULT_FORCE_MAX: "force above maximum",
     FAULT_CORR_MISMATCH: "path correction mismatch",
     FAULT_CONTACT: "force in air (contact or wiring)",
+    FAULT_SAMPLE_ERROR: "run-time error in the sampling trap",
 }
 #: the fault's name in the module's comments
 FAULT_NAMES = {
@@ -109,12 +111,13 @@ FAULT_NAMES = {
     FAULT_FORCE_MAX: "force maximum",
     FAULT_CORR_MISMATCH: "path correction",
     FAULT_CONTACT: "force in air",
+    FAULT_SAMPLE_ERROR: "run-time error",
 }
 #: the faults each kind's guards trip
 KIND_FAULTS = {
-    "weld": (FAULT_SENSOR_RANGE, FAULT_SENSOR_FROZEN, FAULT_FORCE_MAX, FAULT_CORR_MISMATCH),
-    "steptest": (FAULT_SENSOR_RANGE, FAULT_FORCE_MAX, FAULT_CORR_MISMATCH),
-    "corrtest": (FAULT_SENSOR_RANGE, FAULT_CONTACT, FAULT_CORR_MISMATCH),
+    "weld": (FAULT_SENSOR_RANGE, FAULT_SENSOR_FROZEN, FAULT_FORCE_MAX, FAULT_CORR_MISMATCH, FAULT_SAMPLE_ERROR),
+    "steptest": (FAULT_SENSOR_RANGE, FAULT_FORCE_MAX, FAULT_CORR_MISMATCH, FAULT_SAMPLE_ERROR),
+    "corrtest": (FAULT_SENSOR_RANGE, FAULT_CONTACT, FAULT_CORR_MISMATCH, FAULT_SAMPLE_ERROR),
 }
 
 #: what the module writes on the teach pendant (TPWrite). A text ending in a space is followed

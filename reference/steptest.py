@@ -6,8 +6,8 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 from fswgen.reference.tracking_controller import (
-    FAULT_CORR_MISMATCH, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_RANGE, Y_LOGGABLE_KN, Y_UNREADABLE_KN,
-    rate_limit_per_sample_mm,
+    FAULT_CORR_MISMATCH, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SAMPLE_ERROR, FAULT_SENSOR_RANGE, Y_LOGGABLE_KN,
+    Y_UNREADABLE_KN, SampleError, force_reading_f32, rate_limit_per_sample_mm,
 )
 from fswgen.reference.f32 import f32
 
@@ -72,7 +72,8 @@ def run_steptest(schedule: StepSchedule, wiring, plant, samples: int, *, sensor_
     (fswgen.reference.cell.Actuator, CorrWrite reading ``corr_reading``, default the wiring's).
 
     The guards (sensor range, force maximum) end it with the depth held, and so does the CorrRead
-    check (fault 4), as in a weld.
+    check (fault 4) and a reading the module's scaling overflows on (fault 6, the TRAP's ERROR handler:
+    the last reading logged), as in a weld.
     """
     from fswgen.reference.cell import Actuator
 
@@ -83,13 +84,18 @@ def run_steptest(schedule: StepSchedule, wiring, plant, samples: int, *, sensor_
     plant.reset(wiring.depth0_mm)
     act = Actuator(wiring, corr_reading)
     rows, forces, fault = [], [], None
-    d_prev = f32(wiring.depth0_mm)
+    d_prev, y = f32(wiring.depth0_mm), 0.0
     for k in range(samples):
         force = plant.measure_kN()
         forces.append(force)
-        y = f32(f32(scale * f32(wiring.sensor_input(force))) + offset)
         code = FAULT_NONE
-        if not (smin <= y <= smax):
+        try:
+            y = force_reading_f32(scale, offset, wiring.sensor_input(force))
+        except SampleError:
+            code = FAULT_SAMPLE_ERROR
+        if code != FAULT_NONE:
+            pass  # the TRAP's ERROR handler: no guard runs, the last reading is logged
+        elif not (smin <= y <= smax):
             code = FAULT_SENSOR_RANGE
             if not abs(y) < f32(Y_LOGGABLE_KN):
                 y = f32(Y_UNREADABLE_KN)

@@ -25,8 +25,8 @@ from typing import Protocol
 
 from fswgen.reference.f32 import f32, f32_down, f32_pow, f32_up
 from fswgen.reference.module_contract import (
-    FAULT_CORR_MISMATCH, FAULT_FORCE_MAX, FAULT_MESSAGES, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE,
-    LOG_COLUMNS as _LOG_COLUMNS, PENDANT, Y_LOGGABLE_KN, Y_UNREADABLE_KN,
+    FAULT_CORR_MISMATCH, FAULT_FORCE_MAX, FAULT_MESSAGES, FAULT_NONE, FAULT_SAMPLE_ERROR, FAULT_SENSOR_FROZEN,
+    FAULT_SENSOR_RANGE, LOG_COLUMNS as _LOG_COLUMNS, PENDANT, Y_LOGGABLE_KN, Y_UNREADABLE_KN,
 )
 
 
@@ -150,6 +150,26 @@ def fault_pendant_lines(fault: int, k: int) -> list[str]:
     return [PENDANT["fault"].format(message=FAULT_MESSAGES[fault]) + str(k), GUARD_STOPPED_MESSAGE]
 
 
+class SampleError(ArithmeticError):
+    """A run-time error of the module's sampling TRAP (RAPID's ERR_NUMOVERFLOW: a finite result beyond the
+    float32 range): the TRAP's ERROR handler ends the run through the guards' fault path (fault 6)."""
+
+
+def f32_checked(x: float) -> float:
+    """f32(x), or SampleError where the robot's num arithmetic overflows (a finite x beyond float32)."""
+    v = f32(x)
+    if math.isinf(v) and not math.isinf(x):
+        raise SampleError(f"{x:g} overflows a num")
+    return v
+
+
+def force_reading_f32(scale: float, offset: float, ai: float) -> float:
+    """The module's ``y := F_SCALE * AInput(signal) + F_OFFSET`` in float32 (scale, offset: float32 literals);
+    SampleError where the statement raises (an input or a product beyond the float32 range)."""
+    q = f32_checked
+    return q(q(scale * q(ai)) + offset)
+
+
 def _identity(x: float) -> float:
     return x
 
@@ -221,6 +241,7 @@ class Controller:
         self.y_last = 0.0
         self.n_same = 0
         self.fault = FAULT_NONE
+        self.y = 0.0  # the module's y: the last reading assigned (a VAR num starts at 0)
 
     def step(self, ai: float, k: int, write_depth=None) -> Sample:
         """One sample: the force sensor's analog input in, depth command out.
@@ -231,7 +252,17 @@ class Controller:
         the path-correction guard (fault 4): this sample is held like a guard's.
         """
         q, c, nd = self._q, self.c, self.params.nd
-        y = q(q(c["F_SCALE"] * q(ai)) + c["F_OFFSET"])
+        if self.precision == "float32":
+            try:
+                y = force_reading_f32(c["F_SCALE"], c["F_OFFSET"], ai)
+            except SampleError:
+                # the TRAP's ERROR handler: y keeps the last reading, the state of the last sample is held
+                self.fault = FAULT_SAMPLE_ERROR
+                return Sample(k, q(k * c["T_S"]), self.y, self.f_hat, self._ref(k), self.e1_1, self.e_1,
+                              self.uh[0], self.d_prev, 1, self.fault, 0)
+        else:
+            y = c["F_SCALE"] * ai + c["F_OFFSET"]
+        self.y = y
         # Guards: sensor range, overload, frozen sensor (checked before the reading is used);
         # written as "not inside" so that a NaN reading trips the range guard
         if not (y >= c["SENSOR_MIN"] and y <= c["SENSOR_MAX"]):

@@ -1,10 +1,13 @@
-"""rapidchecker with `LOCAL` routines: ``python tests/rapidcheck.py FILE ...``.
+"""rapidchecker with `LOCAL` routines and TRAP handlers: ``python tests/rapidcheck.py FILE ...``.
 
 rapidchecker 0.1.5's grammar allows ``LOCAL`` before a data declaration only; RAPID allows it before
 ``PROC``, ``FUNC`` and ``TRAP`` too (a routine private to its module), and every generated routine
 but the entry routine is LOCAL. This patch adds an optional ``LOCAL`` in front of the three routine
 definitions, moves the indentation check of the routine keyword to the start of the definition (the
-``LOCAL``, when there is one) and changes nothing else: every other rule of rapidchecker (its
+``LOCAL``, when there is one). Its TRAP takes no ``ERROR`` or ``UNDO`` handler, which RAPID's trap routine
+declaration has as a procedure's (``TRAP name ... [ERROR ...] [UNDO ...] ENDTRAP``; the generated sampling
+TRAP has an ERROR handler): the patch gives it the procedure's two optional sections. It changes nothing
+else: every other rule of rapidchecker (its
 grammar, keyword case, indentation, whitespace) still applies, run by rapidchecker's own command.
 """
 
@@ -30,6 +33,9 @@ def patch() -> None:
         if len(kept) != len(keyword.parseAction) - 1:
             raise RuntimeError(f"rapidchecker's grammar changed: no indentation check on {keyword}")
         keyword.parseAction = kept
+    # a TRAP's ERROR and UNDO handlers, the procedure's rules
+    G.trap_def = (T.TRAP - G.identifier - G.stmt_block - pp.Optional(G.error_section) - pp.Optional(G.undo_section)
+                  - INDENT_CHECKPOINT - T.ENDTRAP)
     # the indentation is checked once a routine starts here (ENDMODULE is checked by its own rule)
     starts = pp.FollowedBy(pp.Optional(T.LOCAL) + (T.PROC | T.FUNC | T.TRAP))
     routine = starts + INDENT_CHECKPOINT.copy() + pp.Optional(T.LOCAL) + (G.func_def | G.proc_def | G.trap_def)

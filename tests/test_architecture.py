@@ -44,6 +44,7 @@ NOT_INPUT_ERRORS = {
     "RapidRuntimeError": "the program stopped on an error: a check that failed (exit 1)",
     "RapidRunError": "a RAPID error on its way to an ERROR handler, inside the interpreter",
     "FatalError": "the interpreter's non-recoverable stop, reported as a RapidRuntimeError",
+    "SampleError": "the reference model's run-time error of the sampling TRAP, caught where its handler would be",
 }
 
 

@@ -20,7 +20,8 @@ from fswgen.reference import module_contract as contract
 from fswgen.reference.cell import FaultySensor, RecordedForce, run_cell
 from fswgen.reference.f32 import f32
 from fswgen.reference.module_contract import (
-    CORR_TOL_MM, FAULT_CONTACT, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, Y_LOGGABLE_KN,
+    CORR_TOL_MM, FAULT_CONTACT, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SAMPLE_ERROR, FAULT_SENSOR_FROZEN,
+    FAULT_SENSOR_RANGE, Y_LOGGABLE_KN,
 )
 from fswgen.reference.tracking_controller import fault_pendant_lines
 from fswgen.verification import oracle
@@ -293,6 +294,17 @@ class GuardCase:
     fault: int  # the fault the run must end with (FAULT_NONE: it runs to its end)
 
 
+#: a reading beyond the float32 range: the module's scaling statement raises ERR_NUMOVERFLOW in the TRAP, whose
+#: ERROR handler must end the run through the guards' fault path (fault 6)
+OVERFLOW_READING_KN = 1e39
+
+
+def overflow_case(job: Job) -> GuardCase:
+    def make(seed):
+        return FaultySensor(job.plant(seed), round(2.0 / job.T_s), OVERFLOW_READING_KN)
+    return GuardCase(f"reading {OVERFLOW_READING_KN:g} kN (run-time error in the trap)", make, FAULT_SAMPLE_ERROR)
+
+
 def weld_guard_cases(job: Job) -> list[GuardCase]:
     """Sensor faults from t = 2 s, just beyond and just inside each guard's threshold.
 
@@ -323,6 +335,7 @@ def weld_guard_cases(job: Job) -> list[GuardCase]:
     out.append(GuardCase(f"reading {Y_LOGGABLE_KN:g} kN", bad_reading(Y_LOGGABLE_KN), FAULT_SENSOR_RANGE))
     out.append(GuardCase("sensor frozen", plant_with(freeze_at_s=2.0), FAULT_SENSOR_FROZEN))
     out.append(GuardCase("sensor frozen from the start", plant_with(freeze_at_s=0.0), FAULT_SENSOR_FROZEN))
+    out.append(overflow_case(job))
     return out
 
 
@@ -341,6 +354,7 @@ def steptest_guard_cases(job: Job) -> list[GuardCase]:
         cases.append(GuardCase(f"reading {x:g} kN", reading(x), code))
     cases.append(GuardCase("reading NaN", reading(math.nan), FAULT_SENSOR_RANGE))
     cases.append(GuardCase(f"reading {Y_LOGGABLE_KN:g} kN", reading(Y_LOGGABLE_KN), FAULT_SENSOR_RANGE))
+    cases.append(overflow_case(job))
     return cases
 
 
@@ -368,6 +382,7 @@ def corrtest_guard_cases(job: Job) -> list[GuardCase]:
         cases.append(GuardCase(f"reading the first {x:+g} kN", reading(x, relative=True), code))
     cases.append(GuardCase("reading NaN", reading(math.nan), FAULT_SENSOR_RANGE))
     cases.append(GuardCase(f"reading {Y_LOGGABLE_KN:g} kN", reading(Y_LOGGABLE_KN), FAULT_SENSOR_RANGE))
+    cases.append(overflow_case(job))
     return cases
 
 

@@ -209,3 +209,59 @@ def test_corrwrite_that_replaces_trips_fault_4_for_an_incremental_job():
     assert log.column("fault")[-1] == 4 and len(log) <= 3
     d = log.column("d_cmd_mm")
     assert [round(x, 5) for x in r.depth_at_sample_end_mm[:len(d)]] == [round(x, 5) for x in d]
+
+
+# --------------------------------------------------------------------------- a run-time error inside the TRAP
+def _without_trap_handler(text: str) -> str:
+    """The module as it was before the sampling TRAP had an ERROR handler."""
+    start = text.index("  ERROR\n    ! A run-time error in the sample")
+    return text[:start] + text[text.index("  ENDTRAP", start):]
+
+
+def test_run_time_error_in_the_trap_ends_the_weld_through_the_fault_path():
+    # a reading beyond the float32 range: the scaling statement raises ERR_NUMOVERFLOW inside TrSample
+    from fswgen.reference.cell import FaultySensor
+
+    r, log = run(FaultySensor(JOB.plant(3), 30, 1e39))
+    assert r.result.stop_reason == "end"  # handled: not the system error handler
+    assert_stopped_and_retracted(r, log, 6, 30)
+    y = log.column("F_raw_kN")
+    assert y[-1] == y[-2]  # the statement did not complete: the last reading is logged
+    assert r.result.tp_lines == ["FSW: run-time error in the sampling trap at sample 30",
+                                 "FSW: weld stopped by a guard, tool retracted"]
+
+
+def test_without_the_trap_handler_the_error_stops_the_run_in_the_plate():
+    # what the handler is for: without it the run stops at the error with the tool still in the plate
+    from fswgen.reference.cell import FaultySensor
+    from fswgen.reference.rapid import RapidRuntimeError
+
+    text = (JOBS_DIR.parent.parent / "rapid_out" / "fig7_constant.mod").read_text()
+    program = load_program(_without_trap_handler(text), "fig7_nohandler.mod")
+    with pytest.raises(RapidRuntimeError, match="ERR_NUMOVERFLOW.*in trap TrSample"):
+        run(FaultySensor(JOB.plant(3), 30, 1e39), program=program)
+
+
+def test_the_reference_model_stops_at_the_reading_the_trap_raises_on():
+    from fswgen.reference.cell import FaultySensor
+
+    ref = JOB.module_kind.reference_model(JOB, 917, plant=FaultySensor(JOB.plant(3), 30, 1e39))
+    assert ref.fault == (6, 30)
+    r, log = run(FaultySensor(JOB.plant(3), 30, 1e39))
+    assert [float(x) for x in log.text_rows[-1]] == pytest.approx([float(x) for x in ref.rows[-1]], abs=0)
+
+
+@pytest.mark.parametrize("name", ["fig7_constant", "steptest_run1", "corrtest"])
+def test_verify_has_a_run_time_error_case_and_fails_a_module_without_the_handler(name, tmp_path):
+    from fswgen.reference.module_contract import FAULT_SAMPLE_ERROR
+    from fswgen.verification.stages import stages_for
+    from fswgen.verification.verify import verify_modules
+
+    job = load_job(name)
+    guards = [s for s in stages_for(job) if getattr(s, "name", "") == "guard"]
+    cases = [c for c in guards[0].cases(job) if c.fault == FAULT_SAMPLE_ERROR]
+    assert len(cases) == 1
+    text = (JOBS_DIR.parent.parent / "rapid_out" / f"{name}.mod").read_text(encoding="latin-1")
+    (tmp_path / f"{name}.mod").write_text(_without_trap_handler(text), encoding="latin-1")
+    reports, stopped = verify_modules([tmp_path / f"{name}.mod"], job.path)
+    assert reports == [] and "ERR_NUMOVERFLOW" in str(stopped[0][1])  # verify fails it

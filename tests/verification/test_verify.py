@@ -206,6 +206,14 @@ def test_cli_verify_module_that_stops_with_a_run_time_error(tmp_path):
     r = fswgen("verify", mod, "--job", FIG7_JOB)
     assert "Traceback" not in r.stderr, r.stderr[-400:]
     assert r.returncode == 1
+    # the TRAP's ERROR handler ends the weld at the first sample (fault 6), where the reference welds on
+    assert "1 samples; DIFFERS" in r.stdout
+    # without the handler the error stops the run, and verify names it
+    nohandler = Path(mod).read_text(encoding="latin-1")
+    start = nohandler.index("  ERROR\n    ! A run-time error in the sample")
+    Path(mod).write_text(nohandler[:start] + nohandler[nohandler.index("  ENDTRAP", start):], encoding="latin-1")
+    r = fswgen("verify", mod, "--job", FIG7_JOB)
+    assert "Traceback" not in r.stderr and r.returncode == 1
     assert "ERR_OUTOFBND" in r.stdout + r.stderr
 
 
