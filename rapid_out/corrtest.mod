@@ -41,6 +41,8 @@ MODULE corrtest
   LOCAL CONST speeddata V_WELD := [2, 500, 5000, 1000];
   LOCAL CONST speeddata V_RETRACT := [5, 500, 5000, 1000];
   LOCAL CONST num APPROACH_MM := 20;
+  ! The retract ends at the safe height SAFE_MM above the surface (robot.safe_height_mm)
+  LOCAL CONST num SAFE_MM := 50;
   ! The traverse in TRAV_N segments of at most 1 s, the step of each from P_START, mm
   LOCAL CONST num TRAV_N := 20;
   LOCAL CONST num TRAV_DX := 2;
@@ -133,12 +135,12 @@ MODULE corrtest
     Cleanup;
   ENDPROC
 
-  ! Straight up from where the tool is to the approach height (it is above the
-  ! plate: no way out of it)
+  ! Straight up from where the tool is to the safe height (it is above the plate:
+  ! no way out of it)
   LOCAL PROC Retract()
     p_here := CRobT(\Tool:=tool0 \WObj:=wobj0);
     in_plate := FALSE;
-    MoveL Offs(p_here, 0, 0, -CORR_SIGN * (APPROACH_MM + d_prev)), V_RETRACT, fine, tool0 \WObj:=wobj0;
+    MoveL Offs(p_here, 0, 0, -CORR_SIGN * (SAFE_MM + d_prev)), V_RETRACT, fine, tool0 \WObj:=wobj0;
   ENDPROC
 
   ! No interrupt, no connected correction, no open log file (each only once)

@@ -78,6 +78,8 @@ MODULE fig8_robust
   LOCAL CONST speeddata V_WELD := [2.6, 500, 5000, 1000];
   LOCAL CONST speeddata V_RETRACT := [5, 500, 5000, 1000];
   LOCAL CONST num APPROACH_MM := 5;
+  ! The retract ends at the safe height SAFE_MM above the surface (robot.safe_height_mm)
+  LOCAL CONST num SAFE_MM := 50;
   ! The traverse in TRAV_N segments of at most 1 s, the step of each from P_START, mm
   LOCAL CONST num TRAV_N := 77;
   LOCAL CONST num TRAV_DX := 2.5974026;
@@ -191,13 +193,14 @@ MODULE fig8_robust
     Cleanup;
   ENDPROC
 
-  ! Straight up from where the tool is: out of the plate at V_PLUNGE (within the
-  ! depth rate), then to the approach height
+  ! Straight up from where the tool is: out of the plate and up to the approach
+  ! height (above the highest plate the job allows) at V_PLUNGE, within the depth
+  ! rate; only then at V_RETRACT to the safe height
   LOCAL PROC Retract()
     p_here := CRobT(\Tool:=tool0 \WObj:=wobj0);
-    MoveL Offs(p_here, 0, 0, -CORR_SIGN * d_prev), V_PLUNGE, fine, tool0 \WObj:=wobj0;
+    MoveL Offs(p_here, 0, 0, -CORR_SIGN * (APPROACH_MM + d_prev)), V_PLUNGE, fine, tool0 \WObj:=wobj0;
     in_plate := FALSE;
-    MoveL Offs(p_here, 0, 0, -CORR_SIGN * (APPROACH_MM + d_prev)), V_RETRACT, fine, tool0 \WObj:=wobj0;
+    MoveL Offs(p_here, 0, 0, -CORR_SIGN * (SAFE_MM + d_prev)), V_RETRACT, fine, tool0 \WObj:=wobj0;
   ENDPROC
 
   ! No interrupt, no connected correction, no open log file (each only once)

@@ -149,6 +149,7 @@ _SHARED_CONST_DOCS = {
     "V_WELD": None,
     "V_RETRACT": None,
     "APPROACH_MM": None,
+    "SAFE_MM": None,
     "TRAV_N": None,
     "TRAV_DX": None,
     "TRAV_DY": None,

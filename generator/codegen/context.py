@@ -122,6 +122,7 @@ def _robot(job: Job, target: str) -> dict:
             "V_RETRACT": path.retract_speed_mm_s,
         },
         "approach_mm": path.approach_height_mm,
+        "safe_mm": path.safe_height_mm,
         "plate_tolerance_mm": path.plate_tolerance_mm,
         "dwell_s": path.dwell_s,
         # checked here, so that a name RAPID cannot hold is a JobError naming the key

@@ -45,6 +45,8 @@ CORR_SIGN = -1  # ... into the plate: offset = -(d - d0) along z of a z-up work 
 INTO_PLATE = (0.0, 0.0, -1.0)  # unit vector in the work object along which the depth grows
 
 # Speeds in and above the plate (robot.plunge_speed_mm_s, robot.retract_speed_mm_s)
+SAFE_HEIGHT_DEFAULT_MM = 50.0  # robot.safe_height_mm unset: this, or the approach height when that is higher
+SAFE_HEIGHT_MAX_MM = 500.0
 RETRACT_ABOVE_PLATE_MAX_MM_S = 250.0  # above the plate (robot limit of the cell); in it: the depth rate
 
 # Force guards ([guards]; G4 weld jobs only)
@@ -125,6 +127,11 @@ RULES = (
          "approach_height_mm above plate_tolerance_mm (unset: 0)",
          "the approach runs at travel_speed_mm_s (up to 250 mm/s): it must end above the highest plate the"
          " fixture may hold, so that the tool meets a high plate in the plunge, at plunge_speed_mm_s"),
+    Rule("P4", "robot.safe_height_mm, robot.approach_height_mm",
+         f"safe_height_mm at least approach_height_mm (unset: {SAFE_HEIGHT_DEFAULT_MM:g} mm, or approach_height_mm"
+         " when that is higher)",
+         "the retract leaves the plate and rises to the approach height (above the highest plate, P3) at"
+         " plunge_speed_mm_s, and only then goes on at retract_speed_mm_s to the safe height: above the clearance"),
     Rule("T1", "robot.orient_quat",
          f"a unit quaternion (norm within {QUAT_NORM_TOL:g} of 1) whose tool z axis is within {TOOL_TILT_MAX_DEG:g} deg"
          " of the plate's inward normal (-z of the work object)",
@@ -137,7 +144,8 @@ RULES = (
          "the plunge into the metal is a depth change like any other: above the rate the tool may break"),
     Rule("S2", "robot.retract_speed_mm_s",
          f"at most {RETRACT_ABOVE_PLATE_MAX_MM_S:g} mm/s (above the plate); the generated code retracts at"
-         " limits.depth_rate_mm_s until the tool is above the plate, and only then at retract_speed",
+         " plunge_speed_mm_s (within limits.depth_rate_mm_s) out of the plate and up to the approach height, and"
+         " only then at retract_speed, up to robot.safe_height_mm (P4)",
          "the retract out of the metal is a depth change too; above the plate only the cell's speed limit applies"),
     Rule("G1", "guards.sensor_min_kN, robot.force_offset_kN",
          f"> 0 and > robot.force_offset_kN, and at most the lowest force the depth limits allow"
@@ -249,6 +257,11 @@ def check_cell(job) -> None:
         raise EnvelopeError("robot.approach_height_mm", f"{_num(rob['approach_height_mm'])} mm: must be above"
                             f" robot.plate_tolerance_mm ({_num(tolerance)} mm), or the approach at travel speed"
                             " may meet a high plate", "P3")
+    safe = job.robot_path.safe_height_mm
+    if not safe >= rob["approach_height_mm"]:
+        raise EnvelopeError("robot.safe_height_mm", f"{_num(safe)} mm: must be at least robot.approach_height_mm"
+                            f" ({_num(rob['approach_height_mm'])} mm), the clearance the retract rises to at the"
+                            " plunge speed", "P4")
     norm = math.sqrt(sum(c * c for c in rob["orient_quat"]))
     if abs(norm - 1.0) > QUAT_NORM_TOL:
         raise EnvelopeError("robot.orient_quat", f"must be a unit quaternion, norm is {norm:.9g}", "T1")

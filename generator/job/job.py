@@ -14,6 +14,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from fswgen.job.envelope import SAFE_HEIGHT_DEFAULT_MM
 from fswgen.job.kind_registry import module_kind
 from fswgen.job.schema import JobError, shown_job_path
 from fswgen.reference import module_contract as contract
@@ -61,6 +62,7 @@ class RobotPath:
     robconf: tuple[int, ...]
     approach_height_mm: float
     plate_tolerance_mm: float  # how far the plate may lie above the path's z; the approach point is above it
+    safe_height_mm: float  # where the retract ends, above the approach height (envelope P4)
     travel_speed_mm_s: float
     plunge_speed_mm_s: float  # as the job says (Job.plunge_speed_mm_s is the one the module uses)
     dwell_s: float
@@ -285,6 +287,8 @@ class Job:
             start_mm=tuple(r["start_mm"]), end_mm=tuple(r["end_mm"]), orient_quat=tuple(r["orient_quat"]),
             robconf=tuple(r["robconf"]), approach_height_mm=r["approach_height_mm"],
             plate_tolerance_mm=r["plate_tolerance_mm"] or 0.0,
+            safe_height_mm=(r["safe_height_mm"] if r.get("safe_height_mm") is not None
+                            else max(SAFE_HEIGHT_DEFAULT_MM, r["approach_height_mm"])),
             travel_speed_mm_s=r["travel_speed_mm_s"], plunge_speed_mm_s=r["plunge_speed_mm_s"],
             dwell_s=r["dwell_s"], retract_speed_mm_s=r["retract_speed_mm_s"],
         )

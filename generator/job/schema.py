@@ -242,6 +242,10 @@ COMMON_SCHEMA["robot"] = {
     "plate_tolerance_mm": Number(None, lo=0.0, hi=50.0, doc=(
         "how far the plate's surface may lie above the path's z (its thickness and the fixture's tolerance);"
         " unset: 0. The approach point must lie above it (envelope P3)")),
+    # unset by default, as plate_tolerance_mm: jobs without it keep their hash
+    "safe_height_mm": Number(None, lo=0.0, hi=env.SAFE_HEIGHT_MAX_MM, lo_open=True, doc=(
+        "height above the surface the retract ends at (at retract_speed_mm_s, once above the approach height);"
+        f" unset: {env.SAFE_HEIGHT_DEFAULT_MM:g} mm, or approach_height_mm when higher (envelope P4)")),
     "travel_speed_mm_s": Number(50.0, lo=0.0, hi=250.0, lo_open=True, doc="speed to the approach point"),
     "plunge_speed_mm_s": Number(0.5, lo=0.0, hi=SAFE_DEPTH_RATE_MM_S, lo_open=True,
                                 doc=("plunge from the approach point to d0; at most limits.depth_rate_mm_s"
@@ -249,8 +253,8 @@ COMMON_SCHEMA["robot"] = {
                                 why="the depth-rate limit; safety envelope S1"),
     "dwell_s": Number(3.0, lo=0.0, hi=60.0, doc="dwell at d0 before the traverse"),
     "retract_speed_mm_s": Number(5.0, lo=0.0, hi=env.RETRACT_ABOVE_PLATE_MAX_MM_S, lo_open=True,
-                                 doc=("retract to the approach height, once above the plate (in it: the depth rate;"
-                                      " envelope S2)"),
+                                 doc=("retract to the safe height, once at the approach height (below it: the plunge"
+                                      " speed; envelope S2)"),
                                  why="the cell's speed above the plate; safety envelope S2"),
     "log_device": String(None, doc="file device; default HOME: on irc5, required on s4c"),
     "log_file": String(None,

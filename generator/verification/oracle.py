@@ -59,8 +59,9 @@ def expected_meta(job: Job) -> dict[str, str]:
 
 
 def plan(job: Job) -> list[dict]:
-    """The five motions of the weld cycle: approach, plunge, sampled traverse, out of the plate, retract; four
-    for a module in air (ModuleKind.in_air), whose traverse is above the plate: no way out of it."""
+    """The five motions of the weld cycle: approach, plunge, sampled traverse, out of the plate (up to the approach
+    height at the plunge speed), retract (to the safe height); four for a module in air (ModuleKind.in_air), whose
+    traverse is above the plate: no way out of it."""
     r, wiring = job.robot_path, job.wiring()
     axis, sign = AXES[wiring.corr_axis], wiring.corr_sign
 
@@ -69,14 +70,14 @@ def plan(job: Job) -> list[dict]:
         q[axis] += along
         return q
 
-    h, d0 = r.approach_height_mm, job.initial_depth_mm
+    h, safe, d0 = r.approach_height_mm, r.safe_height_mm, job.initial_depth_mm
     start, end = r.start_mm, r.end_mm
     out = [
         {"name": "approach", "target_mm": at(start, -sign * h), "v_mm_s": r.travel_speed_mm_s, "corr": False},
         {"name": "plunge", "target_mm": at(start, sign * d0), "v_mm_s": job.plunge_speed_mm_s, "corr": False},
         {"name": "traverse", "target_mm": at(end, sign * d0), "v_mm_s": job.v_mm_s, "corr": True},
-        {"name": "out of the plate", "target_mm": at(end, 0.0), "v_mm_s": job.plunge_speed_mm_s, "corr": False},
-        {"name": "retract", "target_mm": at(end, -sign * h), "v_mm_s": r.retract_speed_mm_s, "corr": False},
+        {"name": "out of the plate", "target_mm": at(end, -sign * h), "v_mm_s": job.plunge_speed_mm_s, "corr": False},
+        {"name": "retract", "target_mm": at(end, -sign * safe), "v_mm_s": r.retract_speed_mm_s, "corr": False},
     ]
     return [m for m in out if m["name"] != "out of the plate"] if job.module_kind.in_air else out
 
@@ -138,7 +139,7 @@ def motion_problems(job: Job, run) -> list[str]:
 def fault_motion_problems(job: Job, run, clearpath_mode: str = "ends_motion", fault_k: int | None = None) -> list[str]:
     """After a guard: the traverse ends at the fault sample (ClearPath ends the interrupted MoveL)
     or at the end of that traverse segment at the latest (the MoveL resumes after StartMove), and
-    the tool goes straight up."""
+    the tool goes straight up: at the plunge speed to the approach height, then to the safe height."""
     moves, out = run.moves, []
     in_air = job.module_kind.in_air
     if len(moves) != len(plan(job)):
@@ -156,12 +157,13 @@ def fault_motion_problems(job: Job, run, clearpath_mode: str = "ends_motion", fa
         out.append(f"traverse ended at {exit_['t_start_s']:.6g} s, the guard tripped at {traps[k]:.6g} s"
                    f" (ClearPath {clearpath_mode})")
     env = envelope(job)
-    height = env.plate_mm - env.sign * job.robot_path.approach_height_mm
+    height = env.plate_mm - env.sign * job.robot_path.safe_height_mm
     if abs(retr["target_mm"][env.axis] - height) > 1e-3:
         out.append(f"retract to {retr['target_mm'][env.axis]:.4g} mm along {env.axis_name}, expected {height:.4g}")
-    if not in_air and abs(exit_["target_mm"][env.axis] - env.plate_mm) > 1e-3:
+    clearance = env.plate_mm - env.sign * job.robot_path.approach_height_mm
+    if not in_air and abs(exit_["target_mm"][env.axis] - clearance) > 1e-3:
         out.append(f"out of the plate to {exit_['target_mm'][env.axis]:.4g} mm along {env.axis_name},"
-                   f" expected the surface {env.plate_mm:.4g}")
+                   f" expected the approach height {clearance:.4g}")
     return out
 
 
@@ -257,9 +259,11 @@ def envelope_problems(job: Job, run, log, slack_mm: float = 0.0) -> list[tuple[s
         exit_, retr = moves[3], moves[4]
         if not exit_["v_mm_s"] <= f32(env.depth_rate_mm_s):
             bad("out of the plate", None, f"at {exit_['v_mm_s']:g} mm/s", f"at most {env.depth_rate_mm_s:g} mm/s")
-        if not env.depth_below_plate_mm(exit_["target_mm"]) <= 1e-3:
-            bad("out of the plate", None, f"to {env.depth_below_plate_mm(exit_['target_mm']):.4g} mm deep",
-                "to the surface")
+        # at the plunge speed up to the clearance (the approach height, above the highest plate: P3)
+        clearance = job.robot_path.approach_height_mm
+        if not -env.depth_below_plate_mm(exit_["target_mm"]) >= clearance - 1e-3:
+            bad("out of the plate", None, f"to {-env.depth_below_plate_mm(exit_['target_mm']):.4g} mm above it",
+                f"up to the approach height, {clearance:g} mm")
         for m, what in ((exit_, "out of the plate"), (retr, "retract")):
             if any(abs(m["target_mm"][i] - m["start_mm"][i]) > 1e-3 for i in range(3) if i != env.axis):
                 bad(what, None, f"sideways to {_xyz(m['target_mm'])} from {_xyz(m['start_mm'])}", "straight up")

@@ -438,10 +438,11 @@ def test_plunge_and_exit_never_faster_than_the_depth_rate_whatever_the_job_says(
     assert _speed(text, "V_PLUNGE") == 0.3 and _speed(text, "V_RETRACT") == 5.0
     lines = [ln.strip() for ln in text.splitlines()]
     plunge = "MoveL Offs(P_START, 0, 0, CORR_SIGN * D0), V_PLUNGE, fine, tool0 \\WObj:=wobj0;"
-    exit_ = "MoveL Offs(p_here, 0, 0, -CORR_SIGN * d_prev), V_PLUNGE, fine, tool0 \\WObj:=wobj0;"
-    up = "MoveL Offs(p_here, 0, 0, -CORR_SIGN * (APPROACH_MM + d_prev)), V_RETRACT, fine, tool0 \\WObj:=wobj0;"
+    exit_ = "MoveL Offs(p_here, 0, 0, -CORR_SIGN * (APPROACH_MM + d_prev)), V_PLUNGE, fine, tool0 \\WObj:=wobj0;"
+    up = "MoveL Offs(p_here, 0, 0, -CORR_SIGN * (SAFE_MM + d_prev)), V_RETRACT, fine, tool0 \\WObj:=wobj0;"
     assert plunge in lines
-    # out of the plate at V_PLUNGE first, then up to the approach height at V_RETRACT
+    # out of the plate and up to the approach height (the clearance) at V_PLUNGE first, then to the safe height
+    # at V_RETRACT
     assert lines[lines.index(exit_) + 1:lines.index(up)] == ["in_plate := FALSE;"]
     job["robot"]["plunge_speed_mm_s"] = 0.2  # slower than the rate: the job's speed
     assert _speed(render(job), "V_PLUNGE") == 0.2
@@ -452,7 +453,7 @@ def test_steptest_plunge_and_exit_within_the_depth_rate():
     job["robot"]["plunge_speed_mm_s"] = 4.0
     text = render(job)
     assert _speed(text, "V_PLUNGE") == job["limits"]["depth_rate_mm_s"]
-    assert "MoveL Offs(p_here, 0, 0, -CORR_SIGN * d_prev), V_PLUNGE, fine" in text
+    assert "MoveL Offs(p_here, 0, 0, -CORR_SIGN * (APPROACH_MM + d_prev)), V_PLUNGE, fine" in text
 
 
 @pytest.mark.parametrize("length", [10, 50, 51, 80])

@@ -296,6 +296,11 @@ BOUNDARIES = [
      job_with(FIG7, robot={"plate_tolerance_mm": 5.0})),
     ("P3", "robot.approach_height_mm", job_with(STEP1, robot={"plate_tolerance_mm": 2.0, "approach_height_mm": 2.001}),
      job_with(STEP1, robot={"plate_tolerance_mm": 2.0, "approach_height_mm": 2.0})),
+    # the retract rises at the plunge speed to the approach height, then at the retract speed to the safe height
+    ("P4", "robot.safe_height_mm", job_with(FIG7, robot={"safe_height_mm": 5.0}),
+     job_with(FIG7, robot={"safe_height_mm": 4.999})),
+    ("P4", "robot.safe_height_mm", job_with(FIG7, robot={"approach_height_mm": 80.0, "safe_height_mm": 80.0}),
+     job_with(FIG7, robot={"approach_height_mm": 80.0, "safe_height_mm": 79.999})),
     ("T1", "robot.orient_quat", job_with(FIG7, robot={"orient_quat": tilted_quat(2.999)}),
      job_with(FIG7, robot={"orient_quat": tilted_quat(3.001)})),
     ("T1", "robot.orient_quat", job_with(FIG7, robot={"orient_quat": [0.0, 1.0 + 1e-7, 0.0, 0.0]}),
@@ -417,3 +422,10 @@ def test_sample_count_rule_refuses_a_longer_run():
 def test_every_rule_has_a_case():
     tested = {c[3] for c in FINDINGS} | {b[0] for b in BOUNDARIES} | {"N1"}  # N1: the two tests above
     assert tested == env.RULE_IDS
+
+
+def test_safe_height_unset_is_50_mm_or_the_approach_height():
+    assert validate(copy.deepcopy(FIG7), "fig7.toml").robot_path.safe_height_mm == 50.0
+    high = validate(job_with(FIG7, robot={"approach_height_mm": 80.0}), "fig7.toml")
+    assert high.robot_path.safe_height_mm == 80.0  # the default never breaks P4
+    assert validate(job_with(FIG7, robot={"safe_height_mm": 120.0}), "fig7.toml").robot_path.safe_height_mm == 120.0

@@ -71,8 +71,9 @@ def test_plus_step_moves_the_tool_toward_the_plate_and_it_never_comes_nearer_tha
 def test_the_cycle_goes_down_to_the_test_height_runs_the_path_and_goes_up(nominal):
     job, result, rows = nominal
     moves = result.moves
+    # up to the safe height at the end (robot.safe_height_mm unset: 50 mm)
     assert [m["target_mm"] for m in moves] == [[0.0, 0.0, 20.0], [0.0, 0.0, HEIGHT], [40.0, 0.0, HEIGHT],
-                                               [40.0, 0.0, 20.0]]
+                                               [40.0, 0.0, 50.0]]
     assert [m["corr"] for m in moves] == [False, False, True, False]
     assert moves[1]["v_mm_s"] == 0.5 and moves[2]["v_mm_s"] == 2.0
     # 40 mm at 2 mm/s, one sample every 0.1 s
@@ -113,7 +114,7 @@ def test_each_guard_stops_the_test_at_its_sample_and_retracts(reading, fault):
     assert len(rows) == 21  # the fault's own sample is logged, then no more
     assert result.result.tp_lines == [f"FSW: {FAULT_MESSAGES[fault]} at sample 20",
                                       "FSW: weld stopped by a guard, tool retracted"]
-    assert result.moves[-1]["target_mm"][2] == pytest.approx(20.0)  # up to the approach height
+    assert result.moves[-1]["target_mm"][2] == pytest.approx(50.0)  # up to the safe height
     assert rows[-1][2] == rows[-2][2]  # the offset held
 
 

@@ -91,10 +91,11 @@ def test_error_handler_takes_the_tool_out_reports_and_cleans_up():
     moves = run.moves
     assert [m["corr"] for m in moves] == [False, False, True, False, False]
     exit_, up = moves[3], moves[4]
-    # 29 segments of 200 / 92 mm done; out of the plate at the plunge speed (the depth rate), then up
+    # 29 segments of 200 / 92 mm done; out of the plate and up to the approach height at the plunge speed (the
+    # depth rate), then up to the safe height
     assert exit_["start_mm"][0] == pytest.approx(29 * 200 / 92, abs=1e-3)
-    assert exit_["v_mm_s"] <= 0.5 and exit_["target_mm"][2] == pytest.approx(0.0, abs=1e-3)
-    assert up["target_mm"][2] == pytest.approx(5.0, abs=1e-3) and up["target_mm"][0] == exit_["start_mm"][0]
+    assert exit_["v_mm_s"] <= 0.5 and exit_["target_mm"][2] == pytest.approx(5.0, abs=1e-3)
+    assert up["target_mm"][2] == pytest.approx(50.0, abs=1e-3) and up["target_mm"][0] == exit_["start_mm"][0]
 
 
 def _force_fault_run(text, mode):
@@ -122,7 +123,8 @@ def test_guard_stop_is_safe_under_both_clearpath_readings(mode):
         assert 0.0 <= ended_after_s <= 1.0 + 1e-6
     assert moves[3]["start_mm"][0] <= 2.18 * (fault_t - moves[2]["t_start_s"] + 1.0) + 1e-3
     # the tool ends above the plate, straight up from where the traverse ended
-    assert moves[-1]["target_mm"][2] == pytest.approx(5.0, abs=1e-3)
+    assert moves[3]["target_mm"][2] == pytest.approx(5.0, abs=1e-3) and moves[3]["v_mm_s"] <= 0.5
+    assert moves[-1]["target_mm"][2] == pytest.approx(50.0, abs=1e-3)
     assert run.result.tp_lines[-1] == GUARD_STOPPED_MESSAGE
     assert run.result.live_interrupts == [] and run.result.connected_corrections == [] and run.result.open_files == []
 

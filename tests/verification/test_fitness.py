@@ -172,13 +172,13 @@ def _envelope_signals(run, job=None, log=None, slack=0.0):
     return stage.first.signal if stage.first else None, stage.mismatches
 
 
-def _moves(exit_target=(50.0, 0.0, 0.0), exit_v=0.5, plunge_v=0.5):
+def _moves(exit_target=(50.0, 0.0, 5.0), exit_v=0.5, plunge_v=0.5):
     return [
         {"start_mm": [0, 0, 0], "target_mm": [0, 0, 5], "v_mm_s": 100.0},
         {"start_mm": [0, 0, 5], "target_mm": [0, 0, -4.5], "v_mm_s": plunge_v},
         {"start_mm": [0, 0, -4.5], "target_mm": [50, 0, -4.5], "v_mm_s": 2.18},
         {"start_mm": [50, 0, -4.5], "target_mm": list(exit_target), "v_mm_s": exit_v},
-        {"start_mm": list(exit_target), "target_mm": [exit_target[0], exit_target[1], 5.0], "v_mm_s": 5.0},
+        {"start_mm": list(exit_target), "target_mm": [exit_target[0], exit_target[1], 50.0], "v_mm_s": 5.0},
     ]
 
 
@@ -191,8 +191,11 @@ def test_envelope_accepts_a_trace_inside_it():
     (_fake_run([4.55, 4.1]), "envelope: depth"),  # shallower than 4.17 mm (named before the step)
     (_fake_run([4.55, 4.65]), "envelope: depth step"),  # 0.1 mm in one sample, 0.05 allowed
     (_fake_run([4.55], [[1, 0, -4.9]]), "envelope: tool below the plate"),
-    (_fake_run([4.55], [], _moves(exit_target=(50.0, 3.0, 0.0))), "envelope: out of the plate"),  # sideways
+    (_fake_run([4.55], [], _moves(exit_target=(50.0, 3.0, 5.0))), "envelope: out of the plate"),  # sideways
     (_fake_run([4.55], [], _moves(exit_target=(50.0, 0.0, -1.0))), "envelope: out of the plate"),  # not out
+    # out of the plate, but only to the surface at the plunge speed: the retract speed would start below the
+    # clearance, where a plate up to plate_tolerance_mm high may still be
+    (_fake_run([4.55], [], _moves(exit_target=(50.0, 0.0, 0.0))), "envelope: out of the plate"),
     (_fake_run([4.55], [], _moves(exit_v=2.0)), "envelope: out of the plate"),  # faster than 0.5 mm/s
     (_fake_run([4.55], [], _moves(plunge_v=5.0)), "envelope: plunge speed"),
 ])

@@ -41,9 +41,11 @@ def assert_stopped_and_retracted(r, log, code, k_fault):
     assert out["t_start_s"] == pytest.approx(r.trap_start_s[-1])  # the traverse ended at the fault
     for m in (out, retract):
         assert m["target_mm"][:2] == pytest.approx(m["start_mm"][:2])  # straight up
-    # out of the plate (z = 0) at the depth rate, then at the retract speed to the approach height
-    assert out["target_mm"][2] == pytest.approx(0.0, abs=1e-4) and out["v_mm_s"] <= 0.5
-    assert retract["target_mm"][2] == pytest.approx(5.0, abs=1e-4)
+    # out of the plate and up to the approach height (z = 5, the clearance) at the plunge speed, within the
+    # depth rate; only then at the retract speed to the safe height (robot.safe_height_mm unset: 50 mm)
+    assert out["target_mm"][2] == pytest.approx(5.0, abs=1e-4) and out["v_mm_s"] <= 0.5
+    assert retract["start_mm"][2] == pytest.approx(5.0, abs=1e-4)
+    assert retract["target_mm"][2] == pytest.approx(50.0, abs=1e-4)
     assert retract["v_mm_s"] == pytest.approx(JOB["robot"]["retract_speed_mm_s"])
     assert retract["target_mm"][0] < JOB["robot"]["end_mm"][0] - 100  # well before the end of the weld
     # the tool left the path inside the traverse segment the fault cleared (92 segments of 200 mm)
@@ -195,7 +197,7 @@ def test_corrwrite_that_adds_trips_fault_4_and_keeps_the_depth():
     # the tool ends every sample at the commanded depth (within float32 rounding)
     assert [round(x, 5) for x in r.depth_at_sample_end_mm[:len(d)]] == [round(x, 5) for x in d]
     assert all(4.17 - 1e-6 <= x <= 4.8 + 1e-6 for x in r.depth_at_sample_end_mm)
-    assert len(r.moves) == 5 and r.moves[4]["target_mm"][2] == pytest.approx(5.0, abs=1e-3)
+    assert len(r.moves) == 5 and r.moves[4]["target_mm"][2] == pytest.approx(50.0, abs=1e-3)
 
 
 def test_corrwrite_that_replaces_trips_fault_4_for_an_incremental_job():
