@@ -70,11 +70,13 @@ MODULE fig7_robust
   LOCAL CONST robtarget P_START := [[0, 0, 0], [0, 1, 0, 0], [0, 0, 0, 0], [9E+09, 9E+09, 9E+09, 9E+09, 9E+09, 9E+09]];
   LOCAL CONST robtarget P_END := [[200, 0, 0], [0, 1, 0, 0], [0, 0, 0, 0], [9E+09, 9E+09, 9E+09, 9E+09, 9E+09, 9E+09]];
   LOCAL CONST speeddata V_TRAVEL := [50, 500, 5000, 1000];
+  LOCAL CONST speeddata V_APPROACH := [10, 500, 5000, 1000];
   LOCAL CONST speeddata V_PLUNGE := [0.5, 500, 5000, 1000];
   LOCAL CONST speeddata V_WELD := [2.18, 500, 5000, 1000];
   LOCAL CONST speeddata V_RETRACT := [5, 500, 5000, 1000];
   LOCAL CONST num APPROACH_MM := 5;
-  ! The retract ends at the safe height SAFE_MM above the surface (robot.safe_height_mm)
+  ! The approach's joint move goes to, and the retract ends at, the safe height SAFE_MM
+  ! above the surface (robot.safe_height_mm)
   LOCAL CONST num SAFE_MM := 50;
   ! The traverse in TRAV_N segments of at most 1 s, the step of each from P_START, mm
   LOCAL CONST num TRAV_N := 92;
@@ -145,8 +147,11 @@ MODULE fig7_robust
       TPWrite "FSW: no log file, the weld does not start";
       RETURN;
     ENDIF
-    ! Approach above the start point, plunge at V_PLUNGE (within the depth rate) to D0, dwell
-    MoveJ Offs(P_START, 0, 0, -CORR_SIGN * APPROACH_MM), V_TRAVEL, fine, tool0 \WObj:=wobj0;
+    ! Approach: a joint move only to the safe height above the start point, then
+    ! straight down at V_APPROACH (a bounded speed) to the approach point
+    MoveJ Offs(P_START, 0, 0, -CORR_SIGN * SAFE_MM), V_TRAVEL, fine, tool0 \WObj:=wobj0;
+    MoveL Offs(P_START, 0, 0, -CORR_SIGN * APPROACH_MM), V_APPROACH, fine, tool0 \WObj:=wobj0;
+    ! Plunge at V_PLUNGE (within the depth rate) to D0, dwell
     InitCtrl;
     in_plate := TRUE;
     MoveL Offs(P_START, 0, 0, CORR_SIGN * D0), V_PLUNGE, fine, tool0 \WObj:=wobj0;

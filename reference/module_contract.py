@@ -145,6 +145,7 @@ _SHARED_CONST_DOCS = {
     "P_START": None,
     "P_END": None,
     "V_TRAVEL": None,
+    "V_APPROACH": None,
     "V_PLUNGE": None,
     "V_WELD": None,
     "V_RETRACT": None,

@@ -116,6 +116,7 @@ def _robot(job: Job, target: str) -> dict:
         "conf": [str(int(c)) for c in path.robconf],
         "speeds": {
             "V_TRAVEL": path.travel_speed_mm_s,
+            "V_APPROACH": path.approach_speed_mm_s,
             # plunge and the way out of the plate: never faster than the depth rate limit
             "V_PLUNGE": job.plunge_speed_mm_s,
             "V_WELD": job.v_mm_s,

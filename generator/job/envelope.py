@@ -45,6 +45,8 @@ CORR_SIGN = -1  # ... into the plate: offset = -(d - d0) along z of a z-up work 
 INTO_PLATE = (0.0, 0.0, -1.0)  # unit vector in the work object along which the depth grows
 
 # Speeds in and above the plate (robot.plunge_speed_mm_s, robot.retract_speed_mm_s)
+APPROACH_SPEED_DEFAULT_MM_S = 10.0  # robot.approach_speed_mm_s unset
+APPROACH_SPEED_MAX_MM_S = 25.0  # the linear descent from the safe height toward the plate
 SAFE_HEIGHT_DEFAULT_MM = 50.0  # robot.safe_height_mm unset: this, or the approach height when that is higher
 SAFE_HEIGHT_MAX_MM = 500.0
 RETRACT_ABOVE_PLATE_MAX_MM_S = 250.0  # above the plate (robot limit of the cell); in it: the depth rate
@@ -147,6 +149,12 @@ RULES = (
          " plunge_speed_mm_s (within limits.depth_rate_mm_s) out of the plate and up to the approach height, and"
          " only then at retract_speed, up to robot.safe_height_mm (P4)",
          "the retract out of the metal is a depth change too; above the plate only the cell's speed limit applies"),
+    Rule("S3", "robot.approach_speed_mm_s",
+         f"at most {APPROACH_SPEED_MAX_MM_S:g} mm/s (unset: {APPROACH_SPEED_DEFAULT_MM_S:g} mm/s); the generated code"
+         " moves joint-wise (MoveJ, at travel_speed_mm_s) only to the safe height, and from there down to the"
+         " approach height in a straight line at approach_speed_mm_s",
+         "the descent toward the plate is where a plate out of place or an obstacle is met: a straight line at a"
+         " bounded speed along the tool axis, not a joint move at up to 250 mm/s"),
     Rule("G1", "guards.sensor_min_kN, robot.force_offset_kN",
          f"> 0 and > robot.force_offset_kN, and at most the lowest force the depth limits allow"
          " (F(depth_min) / force_model_factor; for a step test depth_min is its shallowest depth)"
@@ -257,6 +265,10 @@ def check_cell(job) -> None:
         raise EnvelopeError("robot.approach_height_mm", f"{_num(rob['approach_height_mm'])} mm: must be above"
                             f" robot.plate_tolerance_mm ({_num(tolerance)} mm), or the approach at travel speed"
                             " may meet a high plate", "P3")
+    approach_v = job.robot_path.approach_speed_mm_s
+    if not approach_v <= APPROACH_SPEED_MAX_MM_S:
+        raise EnvelopeError("robot.approach_speed_mm_s", f"{_num(approach_v)} mm/s: the descent from the safe height"
+                            f" toward the plate goes at most {APPROACH_SPEED_MAX_MM_S:g} mm/s", "S3")
     safe = job.robot_path.safe_height_mm
     if not safe >= rob["approach_height_mm"]:
         raise EnvelopeError("robot.safe_height_mm", f"{_num(safe)} mm: must be at least robot.approach_height_mm"

@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from fswgen.job.envelope import SAFE_HEIGHT_DEFAULT_MM
+from fswgen.job.envelope import APPROACH_SPEED_DEFAULT_MM_S, SAFE_HEIGHT_DEFAULT_MM
 from fswgen.job.kind_registry import module_kind
 from fswgen.job.schema import JobError, shown_job_path
 from fswgen.reference import module_contract as contract
@@ -62,7 +62,8 @@ class RobotPath:
     robconf: tuple[int, ...]
     approach_height_mm: float
     plate_tolerance_mm: float  # how far the plate may lie above the path's z; the approach point is above it
-    safe_height_mm: float  # where the retract ends, above the approach height (envelope P4)
+    safe_height_mm: float  # where the retract ends and the approach's MoveJ goes, above the approach height (P4)
+    approach_speed_mm_s: float  # the straight descent from the safe height to the approach point (S3)
     travel_speed_mm_s: float
     plunge_speed_mm_s: float  # as the job says (Job.plunge_speed_mm_s is the one the module uses)
     dwell_s: float
@@ -289,6 +290,8 @@ class Job:
             plate_tolerance_mm=r["plate_tolerance_mm"] or 0.0,
             safe_height_mm=(r["safe_height_mm"] if r.get("safe_height_mm") is not None
                             else max(SAFE_HEIGHT_DEFAULT_MM, r["approach_height_mm"])),
+            approach_speed_mm_s=(r["approach_speed_mm_s"] if r.get("approach_speed_mm_s") is not None
+                                 else APPROACH_SPEED_DEFAULT_MM_S),
             travel_speed_mm_s=r["travel_speed_mm_s"], plunge_speed_mm_s=r["plunge_speed_mm_s"],
             dwell_s=r["dwell_s"], retract_speed_mm_s=r["retract_speed_mm_s"],
         )

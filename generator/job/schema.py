@@ -246,7 +246,11 @@ COMMON_SCHEMA["robot"] = {
     "safe_height_mm": Number(None, lo=0.0, hi=env.SAFE_HEIGHT_MAX_MM, lo_open=True, doc=(
         "height above the surface the retract ends at (at retract_speed_mm_s, once above the approach height);"
         f" unset: {env.SAFE_HEIGHT_DEFAULT_MM:g} mm, or approach_height_mm when higher (envelope P4)")),
-    "travel_speed_mm_s": Number(50.0, lo=0.0, hi=250.0, lo_open=True, doc="speed to the approach point"),
+    "travel_speed_mm_s": Number(50.0, lo=0.0, hi=250.0, lo_open=True,
+                                doc="joint move (MoveJ) to the safe height above the start point"),
+    "approach_speed_mm_s": Number(None, lo=0.0, hi=250.0, lo_open=True, doc=(
+        "straight down from the safe height to the approach point; unset:"
+        f" {env.APPROACH_SPEED_DEFAULT_MM_S:g} mm/s; at most {env.APPROACH_SPEED_MAX_MM_S:g} mm/s (envelope S3)")),
     "plunge_speed_mm_s": Number(0.5, lo=0.0, hi=SAFE_DEPTH_RATE_MM_S, lo_open=True,
                                 doc=("plunge from the approach point to d0; at most limits.depth_rate_mm_s"
                                      " (envelope S1)"),

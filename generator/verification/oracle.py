@@ -58,9 +58,15 @@ def expected_meta(job: Job) -> dict[str, str]:
     return {key: value for key, value in meta.items() if key in job.module_kind.log_keys}
 
 
+#: the motions of the weld cycle by index: the joint move to the safe height, the straight descent to the approach
+#: point, the plunge (in air: down to the test height), the sampled traverse, then (in the plate) the way out
+APPROACH, DESCENT, PLUNGE, TRAVERSE, EXIT = 0, 1, 2, 3, 4
+
+
 def plan(job: Job) -> list[dict]:
-    """The five motions of the weld cycle: approach, plunge, sampled traverse, out of the plate (up to the approach
-    height at the plunge speed), retract (to the safe height); four for a module in air (ModuleKind.in_air), whose
+    """The six motions of the weld cycle: approach (MoveJ to the safe height), descent (straight down to the
+    approach point at the approach speed), plunge, sampled traverse, out of the plate (up to the approach height
+    at the plunge speed), retract (to the safe height); five for a module in air (ModuleKind.in_air), whose
     traverse is above the plate: no way out of it."""
     r, wiring = job.robot_path, job.wiring()
     axis, sign = AXES[wiring.corr_axis], wiring.corr_sign
@@ -73,7 +79,8 @@ def plan(job: Job) -> list[dict]:
     h, safe, d0 = r.approach_height_mm, r.safe_height_mm, job.initial_depth_mm
     start, end = r.start_mm, r.end_mm
     out = [
-        {"name": "approach", "target_mm": at(start, -sign * h), "v_mm_s": r.travel_speed_mm_s, "corr": False},
+        {"name": "approach", "target_mm": at(start, -sign * safe), "v_mm_s": r.travel_speed_mm_s, "corr": False},
+        {"name": "descent", "target_mm": at(start, -sign * h), "v_mm_s": r.approach_speed_mm_s, "corr": False},
         {"name": "plunge", "target_mm": at(start, sign * d0), "v_mm_s": job.plunge_speed_mm_s, "corr": False},
         {"name": "traverse", "target_mm": at(end, sign * d0), "v_mm_s": job.v_mm_s, "corr": True},
         {"name": "out of the plate", "target_mm": at(end, -sign * h), "v_mm_s": job.plunge_speed_mm_s, "corr": False},
@@ -85,7 +92,7 @@ def plan(job: Job) -> list[dict]:
 def expected_samples(job: Job) -> int:
     """Samples of a whole traverse: its length over v T_s (eq. 16's sample period), rounded down."""
     p = plan(job)
-    length = math.dist(p[1]["target_mm"], p[2]["target_mm"])
+    length = math.dist(p[PLUNGE]["target_mm"], p[TRAVERSE]["target_mm"])
     return int(math.floor(length / job.v_mm_s / job.T_s + 1e-6))
 
 
@@ -110,7 +117,7 @@ def motion_problems(job: Job, run) -> list[str]:
             out.append(f"{want['name']} {'with' if got['corr'] else 'without'} \\Corr")
         if [f32(q) for q in got["orient"]] != quat:
             out.append(f"{want['name']} orientation {got['orient']}, job says {orient}")
-    trav, (p0, p1) = moves[2], (p[1]["target_mm"], p[2]["target_mm"])
+    trav, (p0, p1) = moves[TRAVERSE], (p[PLUNGE]["target_mm"], p[TRAVERSE]["target_mm"])
     for q in trav["segments"]:  # every segment's end on the straight weld path at D0
         along = sum((b - a) * (c - a) for a, b, c in zip(p0, p1, q)) / max(math.dist(p0, p1) ** 2, 1e-12)
         off = math.dist(q, [a + along * (b - a) for a, b in zip(p0, p1)])
@@ -122,12 +129,12 @@ def motion_problems(job: Job, run) -> list[str]:
         out.append(f"traverse in {len(trav['segments'])} segments, the job's path takes {want_n}")
     if trav["segment_s"] > TRAVERSE_SEGMENT_S + 1e-6:
         out.append(f"traverse segment of {trav['segment_s']:.6g} s, longer than {TRAVERSE_SEGMENT_S:g} s")
-    dwell = moves[2]["t_start_s"] - moves[1]["t_end_s"]
+    dwell = moves[TRAVERSE]["t_start_s"] - moves[PLUNGE]["t_end_s"]
     if abs(dwell - job.robot_path.dwell_s) > 1e-5:
         out.append(f"dwell {dwell:.6g} s, job says {job.robot_path.dwell_s:g} s")
     T = job.T_s
     if run.trap_start_s:
-        first = run.trap_start_s[0] - moves[2]["t_start_s"]
+        first = run.trap_start_s[0] - moves[TRAVERSE]["t_start_s"]
         if abs(first - T) > 1e-5:
             out.append(f"first sample {first:.6g} s into the traverse, expected T = {T:g} s")
         gaps = [b - a for a, b in zip(run.trap_start_s, run.trap_start_s[1:])]
@@ -146,7 +153,7 @@ def fault_motion_problems(job: Job, run, clearpath_mode: str = "ends_motion", fa
         return [f"{len(moves)} motions after a guard fault, expected"
                 f" {', '.join(m['name'] for m in plan(job))}"]
     # exit_: the first motion after the traverse (in air the retract itself)
-    exit_, retr = moves[3], moves[-1]
+    exit_, retr = moves[EXIT], moves[-1]
     # the retract starts when the traverse really ended (a motion record holds its planned end)
     # (the sampling trap keeps its period until IDelete: the fault is at sample fault_k, not the last)
     traps = run.trap_start_s
@@ -253,10 +260,11 @@ def envelope_problems(job: Job, run, log, slack_mm: float = 0.0) -> list[tuple[s
             bad("tool below the plate", None,
                 f"{env.depth_below_plate_mm(m['target_mm']):.7g} mm at the end of a motion", f"at most {hi:g} mm")
             break
-    if len(moves) >= 2 and not moves[1]["v_mm_s"] <= f32(env.depth_rate_mm_s):
-        bad("plunge speed", None, f"{moves[1]['v_mm_s']:g} mm/s", f"at most {env.depth_rate_mm_s:g} mm/s")
-    if len(moves) == 5:
-        exit_, retr = moves[3], moves[4]
+    approach_problems(job, moves, bad)
+    if len(moves) > PLUNGE and not moves[PLUNGE]["v_mm_s"] <= f32(env.depth_rate_mm_s):
+        bad("plunge speed", None, f"{moves[PLUNGE]['v_mm_s']:g} mm/s", f"at most {env.depth_rate_mm_s:g} mm/s")
+    if len(moves) == EXIT + 2:
+        exit_, retr = moves[EXIT], moves[EXIT + 1]
         if not exit_["v_mm_s"] <= f32(env.depth_rate_mm_s):
             bad("out of the plate", None, f"at {exit_['v_mm_s']:g} mm/s", f"at most {env.depth_rate_mm_s:g} mm/s")
         # at the plunge speed up to the clearance (the approach height, above the highest plate: P3)
@@ -268,6 +276,26 @@ def envelope_problems(job: Job, run, log, slack_mm: float = 0.0) -> list[tuple[s
             if any(abs(m["target_mm"][i] - m["start_mm"][i]) > 1e-3 for i in range(3) if i != env.axis):
                 bad(what, None, f"sideways to {_xyz(m['target_mm'])} from {_xyz(m['start_mm'])}", "straight up")
     return out
+
+
+def approach_problems(job: Job, moves, bad) -> None:
+    """The approach (S3): the joint move ends at the safe height, and the way down from there to the approach
+    point is one straight motion at no more than the approach speed's bound, without moving sideways."""
+    env = envelope(job)
+    if len(moves) <= DESCENT:
+        return
+    safe, h = job.robot_path.safe_height_mm, job.robot_path.approach_height_mm
+    joint, down = moves[APPROACH], moves[DESCENT]
+    if not -env.depth_below_plate_mm(joint["target_mm"]) >= safe - 1e-3:
+        bad("approach", None, f"joint move to {-env.depth_below_plate_mm(joint['target_mm']):.4g} mm above the plate",
+            f"to the safe height, {safe:g} mm")
+    if not down["v_mm_s"] <= f32(safety_envelope.APPROACH_SPEED_MAX_MM_S):
+        bad("descent", None, f"at {down['v_mm_s']:g} mm/s", f"at most {safety_envelope.APPROACH_SPEED_MAX_MM_S:g} mm/s")
+    if any(abs(down["target_mm"][i] - down["start_mm"][i]) > 1e-3 for i in range(3) if i != env.axis):
+        bad("descent", None, f"sideways to {_xyz(down['target_mm'])} from {_xyz(down['start_mm'])}", "straight down")
+    if not -env.depth_below_plate_mm(down["target_mm"]) >= h - 1e-3:
+        bad("descent", None, f"to {-env.depth_below_plate_mm(down['target_mm']):.4g} mm above the plate",
+            f"to the approach height, {h:g} mm")
 
 
 def air_envelope_problems(job: Job, env: Envelope, run, slack_mm: float = 0.0) -> list[tuple[str, int | None, str,
@@ -296,11 +324,12 @@ def air_envelope_problems(job: Job, env: Envelope, run, slack_mm: float = 0.0) -
                         f"at least {env.above_plate_min_mm:g} mm"))
             break
     moves = run.moves
-    if len(moves) >= 2 and not moves[1]["v_mm_s"] <= f32(env.depth_rate_mm_s):
-        out.append(("down to the test height", None, f"{moves[1]['v_mm_s']:g} mm/s",
+    approach_problems(job, moves, lambda *problem: out.append(problem))
+    if len(moves) > PLUNGE and not moves[PLUNGE]["v_mm_s"] <= f32(env.depth_rate_mm_s):
+        out.append(("down to the test height", None, f"{moves[PLUNGE]['v_mm_s']:g} mm/s",
                     f"at most {env.depth_rate_mm_s:g} mm/s"))
-    if len(moves) == 4:
-        retr = moves[3]
+    if len(moves) == EXIT + 1:
+        retr = moves[EXIT]
         if any(abs(retr["target_mm"][i] - retr["start_mm"][i]) > 1e-3 for i in range(3) if i != env.axis):
             out.append(("retract", None, f"sideways to {_xyz(retr['target_mm'])} from {_xyz(retr['start_mm'])}",
                         "straight up"))

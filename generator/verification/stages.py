@@ -453,7 +453,7 @@ class LateSamples(Stage):
             stage.add(Mismatch(stage.name, None, "log", "no samples", "samples"))
             return
         stage.samples = len(log)
-        t0 = run.moves[2]["t_start_s"]  # the clock starts with the ITimer, at the start of the traverse
+        t0 = run.moves[oracle.TRAVERSE]["t_start_s"]  # the clock starts with the ITimer, at the start of the traverse
         late_s, count = f32(job.guards.late_sample_s), 0
         expected_over = []
         for k, t in enumerate(run.trap_start_s[:len(log)]):
@@ -484,10 +484,10 @@ class StopMidTraverse(Stage):
 
     def check(self, ctx: VerifyRun) -> None:
         job, stage, nominal = ctx.job, self.result(ctx), ctx.nominal
-        if len(nominal.moves) < 3:
+        if len(nominal.moves) <= oracle.TRAVERSE:
             stage.add(Mismatch(stage.name, None, "motion", f"{len(nominal.moves)} motions", "a traverse to stop"))
             return
-        traverse = nominal.moves[2]
+        traverse = nominal.moves[oracle.TRAVERSE]
         stop_s = 0.5 * (traverse["t_start_s"] + traverse["t_end_s"])
         run = ctx.run(job.plant(ctx.seed), stop_at_s=stop_s)
         res = run.result

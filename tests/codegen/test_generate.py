@@ -208,7 +208,10 @@ def test_robot_section_reaches_the_module(robot, expect):
         assert line in text, line
     assert "PROC main()" not in text  # not standalone: the cell's main calls the entry routine
     main_body = text.split("  PROC FswWeld_fig7_constant()")[1].split("  ERROR")[0]
-    order = ["OpenLog;", "MoveJ Offs(P_START", "InitCtrl;", "MoveL Offs(P_START", "WaitTime DWELL_S;", "CorrCon",
+    # the joint move to the safe height, the straight descent to the approach point, then the plunge
+    order = ["OpenLog;", "MoveJ Offs(P_START, 0, 0, -CORR_SIGN * SAFE_MM), V_TRAVEL",
+             "MoveL Offs(P_START, 0, 0, -CORR_SIGN * APPROACH_MM), V_APPROACH", "InitCtrl;",
+             "MoveL Offs(P_START, 0, 0, CORR_SIGN * D0)", "WaitTime DWELL_S;", "CorrCon",
              "CONNECT ir_sample WITH TrSample;", "ITimer T_S, ir_sample;", "\\Corr;", "IDelete ir_sample;",
              "Retract;", "Cleanup;"]
     pos = [main_body.index(o) for o in order]

@@ -313,6 +313,9 @@ BOUNDARIES = [
      job_with(STEP1, robot={"plunge_speed_mm_s": 0.5001})),
     ("S2", "robot.retract_speed_mm_s", job_with(FIG7, robot={"retract_speed_mm_s": 250.0}),
      job_with(FIG7, robot={"retract_speed_mm_s": 250.01})),
+    # the straight descent from the safe height toward the plate, at a bounded speed (not a MoveJ at travel speed)
+    ("S3", "robot.approach_speed_mm_s", job_with(FIG7, robot={"approach_speed_mm_s": 25.0}),
+     job_with(FIG7, robot={"approach_speed_mm_s": 25.001})),
     ("G1", "guards.sensor_min_kN", job_with(FIG7, guards={"sensor_min_kN": FIG7_LO - 0.5 - 1e-9}),
      job_with(FIG7, guards={"sensor_min_kN": FIG7_LO - 0.5 + 1e-6})),
     ("G1", "guards.sensor_min_kN", job_with(FIG7, guards={"sensor_min_kN": 1e-3}),
@@ -429,3 +432,12 @@ def test_safe_height_unset_is_50_mm_or_the_approach_height():
     high = validate(job_with(FIG7, robot={"approach_height_mm": 80.0}), "fig7.toml")
     assert high.robot_path.safe_height_mm == 80.0  # the default never breaks P4
     assert validate(job_with(FIG7, robot={"safe_height_mm": 120.0}), "fig7.toml").robot_path.safe_height_mm == 120.0
+
+
+def test_approach_speed_unset_is_10_mm_s_and_reaches_the_module():
+    from fswgen.codegen.render import render
+
+    job = validate(copy.deepcopy(FIG7), "fig7.toml")
+    assert job.robot_path.approach_speed_mm_s == 10.0
+    job = validate(job_with(FIG7, robot={"approach_speed_mm_s": 4.0}), "fig7.toml")
+    assert "LOCAL CONST speeddata V_APPROACH := [4, 500, 5000, 1000];" in render(job)

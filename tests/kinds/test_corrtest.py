@@ -72,10 +72,11 @@ def test_the_cycle_goes_down_to_the_test_height_runs_the_path_and_goes_up(nomina
     job, result, rows = nominal
     moves = result.moves
     # up to the safe height at the end (robot.safe_height_mm unset: 50 mm)
-    assert [m["target_mm"] for m in moves] == [[0.0, 0.0, 20.0], [0.0, 0.0, HEIGHT], [40.0, 0.0, HEIGHT],
-                                               [40.0, 0.0, 50.0]]
-    assert [m["corr"] for m in moves] == [False, False, True, False]
-    assert moves[1]["v_mm_s"] == 0.5 and moves[2]["v_mm_s"] == 2.0
+    # a joint move to the safe height (unset: 50 mm), straight down to the approach point at 10 mm/s
+    assert [m["target_mm"] for m in moves] == [[0.0, 0.0, 50.0], [0.0, 0.0, 20.0], [0.0, 0.0, HEIGHT],
+                                               [40.0, 0.0, HEIGHT], [40.0, 0.0, 50.0]]
+    assert [m["corr"] for m in moves] == [False, False, False, True, False]
+    assert moves[1]["v_mm_s"] == 10.0 and moves[2]["v_mm_s"] == 0.5 and moves[3]["v_mm_s"] == 2.0
     # 40 mm at 2 mm/s, one sample every 0.1 s
     assert len(rows) == 200 and result.result.tp_lines == []
     # nothing left behind

@@ -89,8 +89,8 @@ def test_error_handler_takes_the_tool_out_reports_and_cleans_up():
     assert res.tp_lines[0].startswith("FSW: the weld stopped on run-time error ")
     assert res.tp_lines[-1] == "cell: weld failed"
     moves = run.moves
-    assert [m["corr"] for m in moves] == [False, False, True, False, False]
-    exit_, up = moves[3], moves[4]
+    assert [m["corr"] for m in moves] == [False, False, False, True, False, False]
+    exit_, up = moves[4], moves[5]
     # 29 segments of 200 / 92 mm done; out of the plate and up to the approach height at the plunge speed (the
     # depth rate), then up to the safe height
     assert exit_["start_mm"][0] == pytest.approx(29 * 200 / 92, abs=1e-3)
@@ -113,17 +113,17 @@ def test_guard_stop_is_safe_under_both_clearpath_readings(mode):
     assert all(4.17 - 1e-6 <= d <= 4.8 + 1e-6 for d in log.column("d_cmd_mm"))
     assert all(4.17 - 1e-6 <= d <= 4.8 + 1e-6 for d in run.depth_at_sample_end_mm)
     moves = run.moves
-    assert len(moves) == 5
+    assert len(moves) == 6
     fault_t = run.trap_start_s[-1]
-    ended_after_s = moves[3]["t_start_s"] - fault_t
+    ended_after_s = moves[4]["t_start_s"] - fault_t
     # ClearPath ends the MoveL at once; resumed, the MoveL ends with its segment, within 1 s
     if mode == "ends_motion":
         assert ended_after_s == pytest.approx(0.0, abs=1e-6)
     else:
         assert 0.0 <= ended_after_s <= 1.0 + 1e-6
-    assert moves[3]["start_mm"][0] <= 2.18 * (fault_t - moves[2]["t_start_s"] + 1.0) + 1e-3
+    assert moves[4]["start_mm"][0] <= 2.18 * (fault_t - moves[3]["t_start_s"] + 1.0) + 1e-3
     # the tool ends above the plate, straight up from where the traverse ended
-    assert moves[3]["target_mm"][2] == pytest.approx(5.0, abs=1e-3) and moves[3]["v_mm_s"] <= 0.5
+    assert moves[4]["target_mm"][2] == pytest.approx(5.0, abs=1e-3) and moves[4]["v_mm_s"] <= 0.5
     assert moves[-1]["target_mm"][2] == pytest.approx(50.0, abs=1e-3)
     assert run.result.tp_lines[-1] == GUARD_STOPPED_MESSAGE
     assert run.result.live_interrupts == [] and run.result.connected_corrections == [] and run.result.open_files == []
@@ -135,8 +135,8 @@ def test_one_motion_traverse_would_weld_on_to_the_end_if_the_motion_resumes():
     assert one != FIG7.read_text()
     _, ends = _force_fault_run(one, "ends_motion")
     _, resumes = _force_fault_run(one, "resumes")
-    assert ends.moves[3]["start_mm"][0] < 10.0
-    assert resumes.moves[3]["start_mm"][0] == pytest.approx(200.0, abs=1e-3)
+    assert ends.moves[4]["start_mm"][0] < 10.0
+    assert resumes.moves[4]["start_mm"][0] == pytest.approx(200.0, abs=1e-3)
     # verify's guard stages catch it: the traverse did not end within a segment of the fault
     rep = verify_module_text(one)
     bad = [s.name for s in rep.stages if not s.ok and s.behavioural]

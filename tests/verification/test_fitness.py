@@ -172,9 +172,10 @@ def _envelope_signals(run, job=None, log=None, slack=0.0):
     return stage.first.signal if stage.first else None, stage.mismatches
 
 
-def _moves(exit_target=(50.0, 0.0, 5.0), exit_v=0.5, plunge_v=0.5):
+def _moves(exit_target=(50.0, 0.0, 5.0), exit_v=0.5, plunge_v=0.5, descent_v=10.0, joint_to=(0, 0, 50)):
     return [
-        {"start_mm": [0, 0, 0], "target_mm": [0, 0, 5], "v_mm_s": 100.0},
+        {"start_mm": [0, 0, 0], "target_mm": list(joint_to), "v_mm_s": 100.0},
+        {"start_mm": list(joint_to), "target_mm": [0, 0, 5], "v_mm_s": descent_v},
         {"start_mm": [0, 0, 5], "target_mm": [0, 0, -4.5], "v_mm_s": plunge_v},
         {"start_mm": [0, 0, -4.5], "target_mm": [50, 0, -4.5], "v_mm_s": 2.18},
         {"start_mm": [50, 0, -4.5], "target_mm": list(exit_target), "v_mm_s": exit_v},
@@ -198,6 +199,10 @@ def test_envelope_accepts_a_trace_inside_it():
     (_fake_run([4.55], [], _moves(exit_target=(50.0, 0.0, 0.0))), "envelope: out of the plate"),
     (_fake_run([4.55], [], _moves(exit_v=2.0)), "envelope: out of the plate"),  # faster than 0.5 mm/s
     (_fake_run([4.55], [], _moves(plunge_v=5.0)), "envelope: plunge speed"),
+    # the joint move only to the safe height (50 mm), then straight down at no more than 25 mm/s
+    (_fake_run([4.55], [], _moves(joint_to=(0, 0, 5))), "envelope: approach"),
+    (_fake_run([4.55], [], _moves(descent_v=100.0)), "envelope: descent"),
+    (_fake_run([4.55], [], _moves(joint_to=(10, 0, 50))), "envelope: descent"),  # sideways
 ])
 def test_envelope_names_what_leaves_it(run, signal):
     got, n = _envelope_signals(run)

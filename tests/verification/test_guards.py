@@ -37,7 +37,7 @@ def assert_stopped_and_retracted(r, log, code, k_fault):
     d = log.column("d_cmd_mm")
     assert d[-1] == d[-2]  # the depth is held: the fault sample repeats the last command
     assert len(r.offsets_mm) == k_fault  # no correction written at or after the fault
-    trav, out, retract = r.moves[2], r.moves[3], r.moves[4]
+    trav, out, retract = r.moves[3], r.moves[4], r.moves[5]
     assert out["t_start_s"] == pytest.approx(r.trap_start_s[-1])  # the traverse ended at the fault
     for m in (out, retract):
         assert m["target_mm"][:2] == pytest.approx(m["start_mm"][:2])  # straight up
@@ -84,7 +84,7 @@ def test_force_above_maximum_retracts():
 def test_no_guard_trips_on_the_nominal_plant():
     r, log = run(JOB.plant())
     assert set(log.column("fault")) == {0.0}
-    assert len(log) == 917 and r.moves[4]["target_mm"][0] == pytest.approx(200.0)
+    assert len(log) == 917 and r.moves[5]["target_mm"][0] == pytest.approx(200.0)
 
 
 def test_u_not_positive_goes_to_the_shallow_limit_not_deeper():
@@ -128,7 +128,7 @@ def test_log_optional_welds_without_a_log():
     r, log = run(job.plant(), program=program, job=job, devices=("USB:",))
     assert log is None and r.result.files == {}
     assert r.result.tp_lines == ["FSW: cannot open the log file fig7_constant.csv"]
-    assert len(r.offsets_mm) == 917 and len(r.moves) == 5  # the weld ran
+    assert len(r.offsets_mm) == 917 and len(r.moves) == 6  # the weld ran
 
 
 class NaNSensor:
@@ -197,7 +197,7 @@ def test_corrwrite_that_adds_trips_fault_4_and_keeps_the_depth():
     # the tool ends every sample at the commanded depth (within float32 rounding)
     assert [round(x, 5) for x in r.depth_at_sample_end_mm[:len(d)]] == [round(x, 5) for x in d]
     assert all(4.17 - 1e-6 <= x <= 4.8 + 1e-6 for x in r.depth_at_sample_end_mm)
-    assert len(r.moves) == 5 and r.moves[4]["target_mm"][2] == pytest.approx(50.0, abs=1e-3)
+    assert len(r.moves) == 6 and r.moves[5]["target_mm"][2] == pytest.approx(50.0, abs=1e-3)
 
 
 def test_corrwrite_that_replaces_trips_fault_4_for_an_incremental_job():
