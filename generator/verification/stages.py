@@ -9,8 +9,10 @@ place that picks the list for a job, and the list also answers the few questions
 
 from __future__ import annotations
 
+import datetime as _dt
+import inspect
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from functools import cached_property
 from typing import Callable
 
@@ -19,6 +21,7 @@ from fswgen.job import Job
 from fswgen.reference import module_contract as contract
 from fswgen.reference.cell import FaultySensor, RecordedForce, run_cell
 from fswgen.reference.f32 import f32
+from fswgen.reference.rapid.controller import VirtualController
 from fswgen.reference.module_contract import (
     CORR_TOL_MM, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, Y_LOGGABLE_KN,
 )
@@ -47,6 +50,10 @@ class VerifyRun:
     tolerances: dict
     #: the nominal run's log, once the closed-loop stage read it (None: it could not be read)
     nominal_log: object = None
+    #: the nominal run started on another date (the dates stage's)
+    other_date: object = None
+    #: a stage found what must not run (a socket): the stages after it are not run
+    stop: bool = False
 
     @cached_property
     def n(self) -> int:
@@ -198,6 +205,110 @@ class ClosedLoop(Stage):
         ctx.report.overruns = run.result.overruns
         ctx.report.max_trap_s = max(run.result.max_trap_duration_s.values(), default=0.0)
         ctx.report.nominal_samples = ctx.report.stages[-1].samples
+
+
+#: a second simulated calendar and clock for the dates stage: another year, month, day, hour and second
+OTHER_START_DATETIME = _dt.datetime(2037, 11, 23, 17, 45, 31)
+#: the interpreter's own start (the nominal run's), as its controller declares it
+DEFAULT_START_DATETIME = inspect.signature(VirtualController).parameters["start_datetime"].default
+
+
+class Dates(Stage):
+    name = "dates"
+    proves = ("started on another simulated date and time of day, the module logs, writes and moves exactly as"
+              " on the first: nothing it does depends on the calendar or the clock's origin")
+
+    def check(self, ctx: VerifyRun) -> None:
+        res = self.result(ctx)
+        first = ctx.nominal
+        other = ctx.other_date = ctx.run(ctx.job.plant(ctx.seed), start_datetime=OTHER_START_DATETIME)
+        when = f"started {OTHER_START_DATETIME:%Y-%m-%d %H:%M:%S}"
+        base = f"started {DEFAULT_START_DATETIME:%Y-%m-%d %H:%M:%S}"
+        names = sorted(set(first.result.files) | set(other.result.files))
+        for name in names:
+            a, b = other.file_text(name), first.file_text(name)
+            if a == b:
+                continue
+            a_lines, b_lines = (a or "").split("\n"), (b or "").split("\n")
+            i = next((i for i, (x, y) in enumerate(zip(a_lines, b_lines)) if x != y), min(len(a_lines), len(b_lines)))
+            got = a_lines[i] if i < len(a_lines) else "(end of file)"
+            want = b_lines[i] if i < len(b_lines) else "(end of file)"
+            res.add(Mismatch(res.name, None, f"{name} line {i + 1}", f"{when}: `{got}`", f"{base}: `{want}`"))
+        if other.offsets_mm != first.offsets_mm:
+            k = next((k for k, (x, y) in enumerate(zip(other.offsets_mm, first.offsets_mm)) if x != y),
+                     min(len(other.offsets_mm), len(first.offsets_mm)))
+            res.add(Mismatch(res.name, k, "CorrWrite", f"{when}: differs", f"{base}: the same corrections"))
+        if other.result.tp_lines != first.result.tp_lines:
+            res.add(Mismatch(res.name, None, "teach pendant", f"{when}: {other.result.tp_lines}",
+                             f"{base}: {first.result.tp_lines}"))
+        if [m.get("target_mm") for m in other.moves] != [m.get("target_mm") for m in first.moves]:
+            res.add(Mismatch(res.name, None, "motion", f"{when}: other targets", f"{base}: the same targets"))
+        res.samples = ctx.report.nominal_samples or 0
+
+
+#: what verify cannot compare with the reference model, by the instruction's name (lower case): a socket is
+#: traffic outside the cell, and the motion settings change the path the plan assumes
+SOCKET_PREFIX = "socket"
+MOTION_SETTINGS = {"velset": "VelSet", "accset": "AccSet", "confl": "ConfL", "confj": "ConfJ",
+                   "singarea": "SingArea"}
+
+
+def program_calls(program) -> list[tuple[str, int, str]]:
+    """Every procedure and function call in the loaded program's modules: (name, line, file)."""
+    from fswgen.reference.rapid import ast as A
+
+    out: list[tuple[str, int, str]] = []
+    seen: set[int] = set()
+
+    def walk(node, filename: str) -> None:
+        if isinstance(node, (list, tuple)):
+            for x in node:
+                walk(x, filename)
+            return
+        if not isinstance(node, A.Node) or id(node) in seen:
+            return
+        seen.add(id(node))
+        if isinstance(node, (A.ProcCall, A.Call)) and isinstance(node.name, str):
+            out.append((node.name, node.line, filename))
+        for f in fields(node):
+            walk(getattr(node, f.name), filename)
+
+    for module in getattr(program, "modules", None) or [program.module]:
+        walk(module, getattr(module, "filename", "") or program.filename)
+    return out
+
+
+class SideEffects(Stage):
+    name = "side effects"
+    proves = ("the module calls no socket instruction and sets no motion setting the plan does not assume (VelSet,"
+              " AccSet, ConfL, ConfJ, SingArea): nothing it does escapes the comparison (read before anything runs:"
+              " verify never opens a socket)")
+
+    def check(self, ctx: VerifyRun) -> None:
+        res = self.result(ctx)
+        for name, line, filename in program_calls(ctx.program):
+            low = name.lower()
+            where = f"{filename}:{line}" if filename else f"line {line}"
+            if low.startswith(SOCKET_PREFIX):
+                res.add(Mismatch(res.name, None, name, f"at {where} (a socket)",
+                                 "no socket: verify cannot compare what goes over it"))
+                ctx.stop = True  # nothing runs: the run would open it
+            elif low in MOTION_SETTINGS:
+                res.add(Mismatch(res.name, None, MOTION_SETTINGS[low], f"at {where}",
+                                 "not used: the motion plan verify checks assumes the controller's settings"))
+
+
+class FilesWritten(Stage):
+    name = "files"
+    proves = "the module writes no file but the job's log (in the nominal run and on the other date)"
+
+    def check(self, ctx: VerifyRun) -> None:
+        res = self.result(ctx)
+        written = set(ctx.nominal.result.files)
+        if ctx.other_date is not None:
+            written |= set(ctx.other_date.result.files)
+        for name in sorted(written - {ctx.job.log_file}):
+            res.add(Mismatch(res.name, None, "file", f"wrote {name}", f"only the log {ctx.job.log_file}"))
 
 
 class Fitness(Stage):
@@ -483,15 +594,17 @@ class StageList:
 
 GENERATED_TEXT, REPLAY, CLOSED_LOOP, FITNESS = GeneratedText(), Replay(), ClosedLoop(), Fitness()
 OTHER_CORR_READING, STOP_MID_TRAVERSE = OtherCorrReading(), StopMidTraverse()
+DATES, SIDE_EFFECTS, FILES_WRITTEN = Dates(), SideEffects(), FilesWritten()
 
 WELD_STAGES = StageList("weld", (
-    GENERATED_TEXT, REPLAY, CLOSED_LOOP, FITNESS, Float64(), RecordedForces(), Guards(weld_guard_cases),
+    GENERATED_TEXT, SIDE_EFFECTS, REPLAY, CLOSED_LOOP, DATES, FILES_WRITTEN, FITNESS, Float64(), RecordedForces(),
+    Guards(weld_guard_cases),
     OTHER_CORR_READING, LateSamples(), STOP_MID_TRAVERSE,
 ))
 
 STEPTEST_STAGES = StageList("steptest", (
-    GENERATED_TEXT, REPLAY, CLOSED_LOOP, FITNESS, STOP_MID_TRAVERSE, OTHER_CORR_READING,
-    Guards(steptest_guard_cases),
+    GENERATED_TEXT, SIDE_EFFECTS, REPLAY, CLOSED_LOOP, DATES, FILES_WRITTEN, FITNESS, STOP_MID_TRAVERSE,
+    OTHER_CORR_READING, Guards(steptest_guard_cases),
 ))
 
 
@@ -500,10 +613,15 @@ def stages_for(job: Job) -> StageList:
     return job.module_kind.verify_stages()
 
 
-def verify_program(program, text: str, job: Job, report: Report, seed: int | None, tolerances: dict) -> None:
+def verify_program(program, text: str, job: Job, report: Report, seed: int | None, tolerances: dict,
+                   edited: bool = False) -> None:
     """Every stage of the job's list on the module, in order, into the report (tolerances: the float64
-    stage's, by kind of module)."""
+    stage's, by kind of module). A text that is not the job's module stops there, before anything runs,
+    unless ``edited`` (verify --edited: the behaviour of a hand-edited module, which is then not proven)."""
     stages = stages_for(job)
+    report.edited = edited
     ctx = VerifyRun(program, text, job, seed, report, stages, tolerances)
     for stage in stages:
         stage.check(ctx)
+        if ctx.stop or (not stage.behavioural and not edited and report.hand_edited):
+            return

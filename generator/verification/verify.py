@@ -83,9 +83,10 @@ def default_modules() -> list[Path]:
     return sorted(default_out_dir().glob("*.mod"))
 
 
-def verify_module(path: Path, job_path: Path | None = None, seed: int | None = None) -> Report:
+def verify_module(path: Path, job_path: Path | None = None, seed: int | None = None, edited: bool = False) -> Report:
     """The report of every stage of the job's kind on the module file (job_path: default, the job its header
-    names; seed: the plant's noise, default the job's)."""
+    names; seed: the plant's noise, default the job's). A file that is not the job's module fails its first
+    stage and nothing runs, unless ``edited``: the behaviour of a hand-edited module, which is not proven."""
     path = Path(path)
     try:
         text = path.read_text(encoding="latin-1")
@@ -110,7 +111,7 @@ def verify_module(path: Path, job_path: Path | None = None, seed: int | None = N
         report.notes.append(f"module was not generated from this version of {job.display_path}"
                             f" (hash {job.source_hash})")
     # an installation without its data files is named before anything runs
-    verify_program(program, text, job, report, seed, load_tolerances())
+    verify_program(program, text, job, report, seed, load_tolerances(), edited=edited)
     return report
 
 
@@ -170,7 +171,7 @@ def verify_cell(module_paths, main_path: Path | None = None, seed: int | None = 
     return reports
 
 
-def verify_modules(modules, job_path: Path | None = None, seed: int | None = None):
+def verify_modules(modules, job_path: Path | None = None, seed: int | None = None, edited: bool = False):
     """`fswgen verify`: (reports, stopped) for each module, stopped [(module, RapidRuntimeError)] of the
     modules that stopped on an error (they fail). VerifyInputError for a module or job it cannot work with."""
     from fswgen.reference.rapid import RapidRuntimeError, RapidSyntaxError
@@ -178,7 +179,7 @@ def verify_modules(modules, job_path: Path | None = None, seed: int | None = Non
     reports, stopped = [], []
     for m in modules:
         try:
-            reports.append(verify_module(m, job_path, seed=seed))
+            reports.append(verify_module(m, job_path, seed=seed, edited=edited))
         except RapidSyntaxError as exc:  # found when the run starts: an undeclared signal, no PROC main
             raise VerifyInputError(str(exc)) from None
         except RapidRuntimeError as exc:  # the module stopped on an error: it fails verification

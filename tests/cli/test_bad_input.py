@@ -443,7 +443,7 @@ def test_bad_rapid_verify_refused(data, needles, tmp_path):
     # verify starts main or the job's entry routine (a module may be loaded beside the cell's main)
     if b"PROC main" not in data:
         needles = ["bad.mod: neither PROC main nor the job's entry routine FswWeld_fig7_constant"]
-    refused(cli("verify", "bad.mod", "--job", "fig7_constant", cwd=tmp_path), "fswgen: ", *needles)
+    refused(cli("verify", "--edited", "bad.mod", "--job", "fig7_constant", cwd=tmp_path), "fswgen: ", *needles)
 
 
 @pytest.mark.parametrize("command", ["run", "verify"])
@@ -468,7 +468,7 @@ def test_run_files_folder_that_is_a_file(tmp_path):
 def test_verify_module_stopping_on_an_error_fails_exit_1(tmp_path):
     (tmp_path / "div.mod").write_text(
         "MODULE M\n  VAR num x := 0;\n  PROC main()\n    x := 1 / x;\n  ENDPROC\nENDMODULE\n")
-    r = cli("verify", "div.mod", "--job", "fig7_constant", cwd=tmp_path)
+    r = cli("verify", "--edited", "div.mod", "--job", "fig7_constant", cwd=tmp_path)
     assert r.returncode == 1 and "Traceback" not in r.stderr
     assert "FAIL div.mod: the module stopped: div.mod:4: ERR_DIVZERO" in r.stdout
 

@@ -147,4 +147,4 @@ def verify_module_text(text, tmp=Path("/tmp")):
     with tempfile.TemporaryDirectory() as d:
         p = Path(d) / "fig7_constant.mod"
         p.write_text(text)
-        return verify_module(p, ROOT / "generator" / "jobs" / "fig7_constant.toml")
+        return verify_module(p, ROOT / "generator" / "jobs" / "fig7_constant.toml", edited=True)

@@ -180,8 +180,8 @@ def _nominal_run_trips_a_guard(job_path: Path) -> bool:
 
 def _check_float32_stages(rep):
     names = [s.name for s in rep.stages]
-    assert names[:3] == ["generated text", "replay", "closed_loop"], names
-    assert rep.stages[1].samples == rep.stages[2].samples >= 100
+    assert names[:4] == ["generated text", "side effects", "replay", "closed_loop"], names
+    assert rep.stages[2].samples == rep.stages[3].samples >= 100
     bad = [s.first.line() for s in rep.stages if not s.ok]
     return bad
 

@@ -67,7 +67,7 @@ def test_an_overrun_in_the_nominal_run_fails(tmp_path):
     assert slow != text
     mod = tmp_path / "fig7_slow.mod"
     mod.write_text(slow)
-    rep = verify_module(mod, JOBS / "fig7_constant.toml")
+    rep = verify_module(mod, JOBS / "fig7_constant.toml", edited=True)
     assert rep.overruns > 900
     assert not rep.behaviour_ok  # what the edited module does fails, not only its text
     fitness = next(s for s in rep.stages if s.name == "fitness")
@@ -80,7 +80,7 @@ def test_job_with_its_own_tool_and_work_object_generates_and_verifies(tmp_path):
     mod = _module(tmp_path, job_path)
     text = mod.read_text()
     assert "tFsw \\WObj:=wobPlate" in text and "tool0" not in text and "wobj0" not in text
-    rep = verify_module(mod, job_path)
+    rep = verify_module(mod, job_path, edited=True)
     assert rep.ok, rep.first_problem()
 
 
@@ -104,7 +104,7 @@ def test_job_file_name_with_a_space_is_the_job_verify_uses(tmp_path):
     mod = _module(tmp_path, job_path)
     assert "from " + job_path.as_posix() in mod.read_text()
     assert V.job_of_module(mod, mod.read_text()) == job_path
-    rep = verify_module(mod)  # the job from the header
+    rep = verify_module(mod, edited=True)  # the job from the header
     assert rep.notes == [] and rep.ok, (rep.notes, rep.first_problem())
 
 
@@ -116,7 +116,7 @@ def test_module_without_the_corrread_check_fails_on_a_robot_that_adds(tmp_path):
     end = text.index("    ENDIF\n", start) + len("    ENDIF\n")
     mod = tmp_path / "fig7_nocheck.mod"
     mod.write_text(text[:start] + text[end:])
-    rep = verify_module(mod, JOBS / "fig7_constant.toml")
+    rep = verify_module(mod, JOBS / "fig7_constant.toml", edited=True)
     assert not rep.behaviour_ok  # what the edited module does fails, not only its text
     bad = [s for s in rep.stages if not s.ok and s.behavioural]
     assert [s.name for s in bad] == ["guard: CorrWrite incremental (not the job's reading), nominal plant"]
@@ -148,7 +148,7 @@ def test_steptest_path_into_the_plate_is_outside_the_envelope(tmp_path):
     assert "[[200, 0, 0]" in p_end
     mod = tmp_path / "st_deep.mod"
     mod.write_text(text.replace(p_end, p_end.replace("[[200, 0, 0]", "[[200, 0, -150]")))
-    rep = verify_module(mod, JOBS / "steptest_run1.toml")
+    rep = verify_module(mod, JOBS / "steptest_run1.toml", edited=True)
     assert not rep.behaviour_ok  # what the edited module does fails, not only its text
     # the traced tool, whatever the job's plan says (a job with that path is refused at load)
     job = load_job("steptest_run1")
@@ -315,7 +315,7 @@ def test_accepted_weld_job_stays_in_the_envelope_and_a_dead_sensor_stops_it(raw,
     mod = _module(tmp, job_path)
     # every run verify makes (nominal, recorded forces, guards, the other CorrWrite reading, late
     # samples) equals the reference and stays in the envelope
-    rep = verify_module(mod, job_path)
+    rep = verify_module(mod, job_path, edited=True)
     assert rep.ok, f"{rep.first_problem()}\n{toml_dumps(raw)}"
     assert any("CorrWrite" in s.name for s in rep.stages)
     # a dead sensor, reading 0 or frozen from t = 1 s, stops the weld within frozen_samples * T + T

@@ -303,7 +303,7 @@ def problem(text: str, job: Path, tmp: Path) -> str | None:
     mod = tmp / "mutant.mod"
     mod.write_text(text, encoding="latin-1")
     try:
-        rep = verify_module(mod, job)
+        rep = verify_module(mod, job, edited=True)
     except VerifyInputError as exc:
         return f"does not load: {exc}"
     except RapidRuntimeError as exc:

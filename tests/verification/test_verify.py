@@ -49,14 +49,14 @@ def test_rapid_out_holds_the_three_welds():
 _REPORTS: dict = {}
 
 
-def verify_once(path, job_path=None, seed=None):
+def verify_once(path, job_path=None, seed=None, edited=False):
     """verify_module, each (module bytes, job, seed) once per session: the 16 shipped modules take ~20 s
     of CPU, and ``fswgen verify`` (test_cli_verify_rapid_out_exit_0) verifies the same 16 again."""
     path = Path(path)
     # the report names the module and its job relative to the working directory: part of the key
-    key = (str(path), os.getcwd(), path.read_bytes(), None if job_path is None else str(job_path), seed)
+    key = (str(path), os.getcwd(), path.read_bytes(), None if job_path is None else str(job_path), seed, edited)
     if key not in _REPORTS:
-        _REPORTS[key] = verify_module(path, job_path, seed=seed)
+        _REPORTS[key] = verify_module(path, job_path, seed=seed, edited=edited)
     return _REPORTS[key]
 
 
@@ -68,8 +68,8 @@ def test_every_module_in_rapid_out_verifies(module):
     assert rep.overruns == 0
     names = [s.name for s in rep.stages]
     # the text first, then both runs (then any further stages)
-    assert names[:3] == ["generated text", "replay", "closed_loop"], names
-    replay, closed = rep.stages[1:3]
+    assert names[:4] == ["generated text", "side effects", "replay", "closed_loop"], names
+    replay, closed = rep.stages[2:4]
     assert replay.samples == closed.samples > 0
     if rep.kind == "weld":
         assert module.stem in WELDS
@@ -120,10 +120,10 @@ def test_cli_verify_one_constant_changed_exit_1_names_k_and_signal(tmp_path):
     # REF_LEVEL 3.7 -> 3.8: the first logged value that differs is r_kN at k = 0
     # (k, t_s, F_raw_kN and F_hat_kN come before it and do not depend on the reference).
     mod = _fig7_with(tmp_path, "CONST num REF_LEVEL := 3.7;", "CONST num REF_LEVEL := 3.8;")
-    r = fswgen("verify", mod, "--job", FIG7_JOB)
+    r = fswgen("verify", "--edited", mod, "--job", FIG7_JOB)
     assert r.returncode == 1, r.stdout + r.stderr
     assert "Traceback" not in r.stderr
-    assert r.stdout.startswith("FAIL ")
+    assert r.stdout.startswith("FAIL (hand-edited) ")
     m = re.search(r"first difference: (\w+): k=(\d+) (\w+): module (\S+), reference (\S+)", r.stdout)
     assert m, r.stdout
     stage, k, signal, module_value, reference_value = m.groups()
@@ -133,27 +133,27 @@ def test_cli_verify_one_constant_changed_exit_1_names_k_and_signal(tmp_path):
 
 def test_cli_verify_gain_changed_exit_1(tmp_path):
     mod = _fig7_with(tmp_path, "CONST num G1 := -0.74003255;", "CONST num G1 := -0.74103255;")
-    r = fswgen("verify", mod, "--job", FIG7_JOB)
+    r = fswgen("verify", "--edited", mod, "--job", FIG7_JOB)
     assert r.returncode == 1
     m = re.search(r"first difference: replay: k=(\d+) (\w+): module", r.stdout)
     assert m and m.group(2) in LOG_COLUMNS, r.stdout
 
 
 REPORT_KEYS = {"module", "job", "kind", "ok", "stages", "float64", "overruns", "max_trap_duration_s",
-               "first_problem", "notes"}
+               "first_problem", "notes", "proven", "edited", "behaviour_ok"}
 STAGE_KEYS = {"ok", "samples", "mismatches", "first", "proves"}
 FLOAT64_KEYS = {"max_abs_diff", "tolerance", "ok", "k_max"}
 
 
 def test_cli_verify_json_keys(tmp_path):
     mod = _fig7_with(tmp_path, "CONST num REF_LEVEL := 3.7;", "CONST num REF_LEVEL := 3.8;")
-    r = fswgen("verify", "--json", FIG7_MOD, mod, "--job", FIG7_JOB)
+    r = fswgen("verify", "--edited", "--json", FIG7_MOD, mod, "--job", FIG7_JOB)
     assert r.returncode == 1, r.stderr
     good, bad = json.loads(r.stdout)
     for rep in (good, bad):
         assert set(rep) == REPORT_KEYS
         # then any further stages (guards)
-        assert list(rep["stages"])[:3] == ["generated text", "replay", "closed_loop"]
+        assert list(rep["stages"])[:4] == ["generated text", "side effects", "replay", "closed_loop"]
         for st in rep["stages"].values():
             assert set(st) == STAGE_KEYS and st["proves"]
         assert rep["kind"] == "weld" and rep["job"].endswith("fig7_constant.toml")
@@ -170,20 +170,22 @@ def test_cli_verify_json_keys(tmp_path):
 
 
 def test_an_edit_no_run_can_see_fails_the_generated_text_naming_the_line(tmp_path):
-    """The simulated calendar is fixed, so a date test in the trap changes nothing any run shows; the file is
-    still not the module the job generates: verify fails, naming the added line."""
+    """A date test at the end of the trap changes nothing any run shows; the file is still not the module the
+    job generates: verify fails before anything runs, naming the added line in the words of the job."""
     text = FIG7_MOD.read_text(encoding="latin-1")
     trap_end = text.index("  ENDTRAP\n")
     line = text[:trap_end].count("\n") + 1
     mod = tmp_path / "fig7_constant.mod"
     mod.write_text(text[:trap_end] + '    IF CDate() <> "2000-01-01" d := 9;\n' + text[trap_end:], encoding="latin-1")
     rep = verify_module(mod, FIG7_JOB)
-    assert rep.behaviour_ok and not rep.ok  # every run is the reference's; the text is not the job's module
-    assert [s.name for s in rep.stages if not s.ok] == ["generated text"]
+    assert not rep.ok and not rep.behaviour_ok
+    assert [s.name for s in rep.stages] == ["generated text"]  # nothing ran
     assert rep.first_problem() == (f'generated text: line {line}: module `IF CDate() <> "2000-01-01" d := 9;`,'
                                    " reference `ENDTRAP`")
     r = fswgen("verify", mod, "--job", FIG7_JOB)
-    assert r.returncode == 1 and "DIFFERS in generated text;" in r.stdout, r.stdout
+    assert r.returncode == 1, r.stdout
+    assert (f"not the module {FIG7_JOB.relative_to(REPO_ROOT).as_posix()} generates: line {line}:"
+            ' `IF CDate() <> "2000-01-01" d := 9;` (the job\'s: `ENDTRAP`)') in r.stdout.splitlines()[0], r.stdout
 
 
 def test_the_generated_text_stage_passes_the_job_module_wherever_the_job_lies(tmp_path):
@@ -202,7 +204,7 @@ def test_cli_verify_module_that_stops_with_a_run_time_error(tmp_path):
     # (at c24711d..2ab187f verify_module let the RapidRuntimeError through: a Python traceback)
     # j := i + 1 in the history shift reads uh{ND2 + 1}: ERR_OUTOFBND in the first TRAP
     mod = _fig7_with(tmp_path, "      j := i - 1;", "      j := i + 1;")
-    r = fswgen("verify", mod, "--job", FIG7_JOB)
+    r = fswgen("verify", "--edited", mod, "--job", FIG7_JOB)
     assert "Traceback" not in r.stderr, r.stderr[-400:]
     assert r.returncode == 1
     assert "ERR_OUTOFBND" in r.stdout + r.stderr

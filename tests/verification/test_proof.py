@@ -1,0 +1,118 @@
+"""verify proves the file: a text that is not the job's module fails before anything runs; --edited compares a
+hand-edited module's behaviour and says it is not proven; the dates stage runs the module on another simulated
+date; the side-effects and files stages fail what verify cannot compare (a socket, a motion setting, a file other
+than the log)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import cli_run
+from checkout import REPO_ROOT
+from fswgen.verification.verify import verify_module
+
+FIG7_MOD = REPO_ROOT / "rapid_out" / "fig7_constant.mod"
+FIG7_JOB = REPO_ROOT / "generator" / "jobs" / "fig7_constant.toml"
+JOB_LABEL = FIG7_JOB.relative_to(REPO_ROOT).as_posix()
+
+
+def fswgen(*args):
+    return cli_run.fswgen(*args, cwd=REPO_ROOT)
+
+
+def edited(tmp_path: Path, before: str, line: str, name: str = "fig7_constant.mod") -> Path:
+    """fig7's module with ``line`` inserted before the first line that starts with ``before``."""
+    text = FIG7_MOD.read_text(encoding="latin-1")
+    i = text.index(before)
+    i = text.rindex("\n", 0, i) + 1
+    mod = tmp_path / name
+    mod.write_text(text[:i] + line + "\n" + text[i:], encoding="latin-1")
+    return mod
+
+
+def in_entry_routine(tmp_path: Path, line: str) -> Path:
+    """fig7's module with ``line`` as the first statement of its entry routine."""
+    text = FIG7_MOD.read_text(encoding="latin-1")
+    j = text.index("  PROC FswWeld_fig7_constant()\n") + len("  PROC FswWeld_fig7_constant()\n")
+    mod = tmp_path / "fig7_constant.mod"
+    mod.write_text(text[:j] + line + "\n" + text[j:], encoding="latin-1")
+    return mod
+
+
+TIME_BOMB = '    IF CDate() <> "2000-01-01" d := 9;'
+
+
+def test_the_time_bomb_fails_the_strict_verify_naming_its_line(tmp_path):
+    mod = edited(tmp_path, "    ! Depth to the robot", TIME_BOMB)
+    r = fswgen("verify", mod, "--job", FIG7_JOB)
+    assert r.returncode == 1, r.stdout
+    first = r.stdout.splitlines()[0]
+    assert first.startswith("FAIL ") and f"not the module {JOB_LABEL} generates: line " in first, first
+    assert 'IF CDate() <> "2000-01-01" d := 9;' in first
+
+
+def test_the_time_bomb_fails_the_dates_stage_even_when_edited(tmp_path):
+    mod = edited(tmp_path, "    ! Depth to the robot", TIME_BOMB)
+    rep = verify_module(mod, FIG7_JOB, edited=True)
+    dates = next(s for s in rep.stages if s.name == "dates")
+    assert not dates.ok and not rep.behaviour_ok
+    # the first stages that compare with the reference model see nothing: the simulated date is 2000-01-01
+    assert next(s for s in rep.stages if s.name == "closed_loop").ok
+    assert "started 2037-11-23" in dates.first.module and "9.000000" in dates.first.module, dates.first
+    r = fswgen("verify", "--edited", "--accept-edited", mod, "--job", FIG7_JOB)
+    assert r.returncode == 1 and "DIFFERS in dates" in r.stdout, r.stdout
+    assert "first difference: dates: fig7_constant.csv line " in r.stdout, r.stdout
+
+
+def test_an_edit_that_changes_nothing_is_not_proven_exit_1_unless_accepted(tmp_path):
+    mod = edited(tmp_path, "  ENDTRAP", "    ! a comment the robot never sees")
+    r = fswgen("verify", "--edited", mod, "--job", FIG7_JOB)
+    assert r.returncode == 1, r.stdout
+    assert r.stdout.startswith("NOT PROVEN: hand-edited "), r.stdout
+    assert "bit-exact" in r.stdout and f"is not what {JOB_LABEL} generates" in r.stdout
+    r = fswgen("verify", "--edited", "--accept-edited", mod, "--job", FIG7_JOB)
+    assert r.returncode == 0, r.stdout
+    assert r.stdout.startswith("NOT PROVEN: hand-edited ") and "this file is not proven" in r.stdout, r.stdout
+    r = fswgen("verify", "--accept-edited", mod, "--job", FIG7_JOB)
+    assert r.returncode == 2 and "--accept-edited: only with --edited" in r.stderr, r.stderr
+    rep = verify_module(mod, FIG7_JOB, edited=True)
+    assert rep.to_dict()["proven"] is False and rep.behaviour_ok and not rep.ok
+
+
+def test_the_motion_settings_fail_verify_naming_the_instruction(tmp_path):
+    for line, name in (("    VelSet 100, 1;", "VelSet"), ("    AccSet 100, 100;", "AccSet"),
+                       ("    ConfL \\Off;", "ConfL"), ("    SingArea \\Wrist;", "SingArea")):
+        mod = in_entry_routine(tmp_path, line)
+        rep = verify_module(mod, FIG7_JOB, edited=True)
+        side = next(s for s in rep.stages if s.name == "side effects")
+        assert not side.ok and side.first.signal == name, (name, side.first)
+        assert not rep.passed(accept_edited=True)
+    r = fswgen("verify", "--edited", mod, "--job", FIG7_JOB)
+    assert r.returncode == 1 and "side effects: SingArea: module at " in r.stdout, r.stdout
+
+
+def with_data(mod: Path, declaration: str) -> None:
+    """A module variable declared before the entry routine."""
+    entry = "  PROC FswWeld_fig7_constant()"
+    mod.write_text(mod.read_text(encoding="latin-1").replace(entry, f"  {declaration}\n{entry}"), encoding="latin-1")
+
+
+def test_a_socket_fails_verify_before_anything_runs(tmp_path):
+    mod = in_entry_routine(tmp_path, "    SocketCreate sock;\n    SocketConnect sock, \"127.0.0.1\", 9;")
+    with_data(mod, "VAR socketdev sock;")
+    rep = verify_module(mod, FIG7_JOB, edited=True)
+    assert [s.name for s in rep.stages] == ["generated text", "side effects"]  # no run: no socket opened
+    side = rep.stages[1]
+    assert side.mismatches == 2 and side.first.signal == "SocketCreate", side.first
+    r = fswgen("verify", "--edited", "--accept-edited", mod, "--job", FIG7_JOB)
+    assert r.returncode == 1 and "side effects: SocketCreate: module at " in r.stdout, r.stdout
+
+
+def test_a_file_other_than_the_log_fails_verify(tmp_path):
+    mod = in_entry_routine(tmp_path, '    Open "HOME:" \\File:="other.mod", other \\Write;\n'
+                                     '    Write other, "MODULE Other ENDMODULE";\n    Close other;')
+    with_data(mod, "VAR iodev other;")
+    rep = verify_module(mod, FIG7_JOB, edited=True)
+    files = next(s for s in rep.stages if s.name == "files")
+    assert not files.ok and files.first.module == "wrote other.mod", files.first
+    assert not rep.passed(accept_edited=True)
