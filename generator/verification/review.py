@@ -8,8 +8,11 @@ delay margin and Ms of the nominal loop), the behaviour on the job's simulated p
 headline metrics, each job's own seed), verify's verdict on the new module and a one-line verdict.
 
 Old versions are read with ``git show REV:path`` into a temporary directory outside the project; nothing is
-written into the project except the ``--plot DIR`` files. The gates (exit 1) are the project's, in the
-``[tool.fswgen.review]`` table of its pyproject.toml (GATE_KEYS).
+written into the project except the ``--plot DIR`` files. The gates (exit 1) are the project's as the base
+revision has them, in the ``[review]`` table of its fswgen.toml or the ``[tool.fswgen.review]`` table of its
+pyproject.toml (GATE_KEYS): a pull request cannot switch them off, and a change of them inside the reviewed range
+fails unless the base allows it (``allow_gate_changes``). Whatever the gates say, the committed module of each
+reviewed job must be, byte for byte, what its job generates at that revision, and verify runs on that file.
 """
 
 from __future__ import annotations
@@ -48,11 +51,14 @@ METRIC_LABELS = {
 }
 #: below this relative change (and the absolute one below) a metric counts as unchanged
 UNCHANGED_PCT = 0.5
-#: [tool.fswgen.review] keys: robust ("off", "pass": the new design passes the robust check, "no-worse": its worst
-#: rho and unstable count do not grow), verify (the new module passes fswgen verify), limits (metric -> upper
-#: bound on the new value), max_increase_pct (metric -> how much worse it may get, %)
-GATE_KEYS = ("robust", "verify", "limits", "max_increase_pct")
+#: [review] keys (fswgen.toml; [tool.fswgen.review] in pyproject.toml): robust ("pass", the default: the new design
+#: passes the robust check; "no-worse": its worst rho and unstable count do not grow; "off"), verify (the committed
+#: module passes fswgen verify), limits (metric -> upper bound on the new value), max_increase_pct (metric -> how
+#: much worse it may get, %), allow_gate_changes (the reviewed range may change these gates; default false)
+GATE_KEYS = ("robust", "verify", "limits", "max_increase_pct", "allow_gate_changes")
 ROBUST_GATES = ("off", "pass", "no-worse")
+#: where a project keeps its gates: (file, the table's path in it)
+GATE_TABLES = (("fswgen.toml", ("review",)), ("pyproject.toml", ("tool", "fswgen", "review")))
 
 
 class ReviewError(InputError):
@@ -62,24 +68,54 @@ class ReviewError(InputError):
 # --------------------------------------------------------------------------- the project's gates
 @dataclass
 class Gates:
-    robust: str = "off"
+    robust: str = "pass"
     verify: bool = True
     limits: dict = field(default_factory=dict)
     max_increase_pct: dict = field(default_factory=dict)
+    allow_gate_changes: bool = False
 
 
-def load_gates(pyproject: Path | None, shown: str = "pyproject.toml") -> Gates:
-    """[tool.fswgen.review] of a pyproject.toml (missing file or table: the defaults)."""
-    if pyproject is None or not pyproject.is_file():
-        return Gates()
+def _gate_table(path: Path, shown: str, keys: tuple[str, ...]) -> dict | None:
+    """The gates' table of one file (None: no file, or no table)."""
+    if not path.is_file():
+        return None
     try:
-        raw = tomllib.loads(read_input_bytes(pyproject).decode("utf-8"))
+        raw = tomllib.loads(read_input_bytes(path).decode("utf-8"))
     except (InputFileError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
         raise ReviewError(f"{shown}: cannot read: {exc}") from None
-    table = raw.get("tool", {}).get("fswgen", {}).get("review", {})
-    where = "tool.fswgen.review"
-    if not isinstance(table, dict):
-        raise ReviewError(f"{shown}: {where}: must be a table")
+    for key in keys:
+        raw = raw.get(key) if isinstance(raw, dict) else None
+        if raw is None:
+            return None
+    if not isinstance(raw, dict):
+        raise ReviewError(f"{shown}: {'.'.join(keys)}: must be a table")
+    return raw
+
+
+def load_project_gates(root: Path | None, label: str = "") -> Gates:
+    """The gates of the project at ``root`` (fswgen.toml [review] and pyproject.toml [tool.fswgen.review], both
+    read; a key set differently in the two is exit 2); none there: the defaults. ``label``: the revision, for
+    the messages."""
+    gates, seen = Gates(), {}
+    if root is None:
+        return gates
+    for name, keys in GATE_TABLES:
+        shown = f"{label}:{name}" if label else name
+        table = _gate_table(root / name, shown, keys)
+        if table is None:
+            continue
+        one = _parse_gates(table, shown, ".".join(keys))
+        for key in table:
+            value = getattr(one, key)
+            if key in seen and seen[key][1] != value:
+                raise ReviewError(f"{shown}: {'.'.join(keys)}.{key}: {value!r} here, {seen[key][1]!r} in"
+                                  f" {seen[key][0]}: keep the gates in one file")
+            seen[key] = (shown, value)
+            setattr(gates, key, value)
+    return gates
+
+
+def _parse_gates(table: dict, shown: str, where: str) -> Gates:
     gates = Gates()
     for key, value in table.items():
         if key not in GATE_KEYS:
@@ -89,10 +125,11 @@ def load_gates(pyproject: Path | None, shown: str = "pyproject.toml") -> Gates:
             raise ReviewError(f"{shown}: {where}.robust: must be one of {', '.join(ROBUST_GATES)};"
                               f" got {table['robust']!r}")
         gates.robust = table["robust"]
-    if "verify" in table:
-        if not isinstance(table["verify"], bool):
-            raise ReviewError(f"{shown}: {where}.verify: must be true or false")
-        gates.verify = table["verify"]
+    for key in ("verify", "allow_gate_changes"):
+        if key in table:
+            if not isinstance(table[key], bool):
+                raise ReviewError(f"{shown}: {where}.{key}: must be true or false")
+            setattr(gates, key, table[key])
     for key in ("limits", "max_increase_pct"):
         sub = table.get(key, {})
         if not isinstance(sub, dict):
@@ -105,6 +142,12 @@ def load_gates(pyproject: Path | None, shown: str = "pyproject.toml") -> Gates:
                 raise ReviewError(f"{shown}: {where}.{key}.{metric}: must be a number >= 0, got {bound!r}")
         setattr(gates, key, {m: float(b) for m, b in sub.items()})
     return gates
+
+
+def gate_changes(base: Gates, head: Gates) -> list[str]:
+    """The gates the reviewed range changes, one line each ("robust: "pass" -> "off"")."""
+    return [f"{key}: {_show(getattr(base, key))} -> {_show(getattr(head, key))}" for key in GATE_KEYS
+            if getattr(base, key) != getattr(head, key)]
 
 
 # --------------------------------------------------------------------------- git
@@ -271,17 +314,19 @@ class Side:
     error: str | None = None
     module: str | None = None
     committed: str | None = None  # the committed module file's text
+    committed_path: str | None = None  # its path in the revision (None: no module of this job there)
     design: dict | None = None
     metrics: dict | None = None
     trace: object = None
     raw: dict = field(default_factory=dict)  # the file's keys, flattened, for a job that does not load
 
 
-def evaluate(root: Path, path: str, where: str, committed: str | None, full: bool = True) -> Side:
+def evaluate(root: Path, path: str, where: str, committed: str | None, full: bool = True,
+             committed_path: str | None = None) -> Side:
     """Load, render, design and simulate a job inside `root` (its revision's files); only load unless full."""
     from fswgen.codegen.render import render
 
-    side = Side(path, committed=committed)
+    side = Side(path, committed=committed, committed_path=committed_path)
     with _cwd(root):
         try:
             job = load_job(path)
@@ -306,17 +351,20 @@ def _raw_keys(path: Path) -> dict:
 
 
 def _verify(root: Path, side: Side, scratch: Path) -> dict:
-    """fswgen verify on the module generated from the new job."""
+    """fswgen verify (strict) on the committed module of the new job; without one, on the module it generates."""
     from fswgen.verification.verify import VerifyInputError, verify_module
 
     mod = scratch / f"{Path(side.path).stem}.mod"
-    mod.write_text(side.module, encoding="utf-8")
+    if side.committed is not None:
+        mod.write_bytes(side.committed.encode("latin-1"))  # read as latin-1: these are the file's bytes
+    else:
+        mod.write_text(side.module, encoding="utf-8")
     with _cwd(root):
         try:
             rep = verify_module(mod, Path(side.path))
         except (VerifyInputError, JobError) as exc:
             return {"ok": False, "text": str(exc)}
-    return {"ok": rep.ok, "text": "ok" if rep.ok else (rep.first_problem() or "failed")}
+    return {"ok": rep.ok, "text": "ok" if rep.ok else (rep.text_problem() or rep.first_problem() or "failed")}
 
 
 # --------------------------------------------------------------------------- comparing two sides
@@ -390,7 +438,7 @@ def _gate_failures(entry: dict, gates: Gates) -> list[str]:
         if p is not None and p > bound:
             out.append(f"{metric} up {p:.0f} % (the project allows {bound:g} %)")
     if gates.verify and entry["verify"] == "failed":
-        out.append("verify FAILS on the new module")
+        out.append("verify FAILS on the committed module")
     return out
 
 
@@ -426,8 +474,10 @@ def _verdict(entry: dict, failures: list[str]) -> str:
     return "; ".join(parts)
 
 
-def compare(name: str, old: Side | None, new: Side | None, gates: Gates, verify: dict | None) -> dict:
-    """One job's entry of the review (the --json object)."""
+def compare(name: str, old: Side | None, new: Side | None, gates: Gates, verify: dict | None,
+            committed_required: bool = False) -> dict:
+    """One job's entry of the review (the --json object). committed_required: the revision must hold the job's
+    module, byte for byte what the job generates (a review in git); not a gate, it cannot be switched off."""
     status = "added" if old is None else "removed" if new is None else "changed"
     before_mod = old.module if old else None
     after_mod = new.module if new else None
@@ -436,15 +486,19 @@ def compare(name: str, old: Side | None, new: Side | None, gates: Gates, verify:
     diff = [] if refused else module_diff(before_mod, after_mod, name)  # a refused job has no module to compare
     if not diff and committed_changed and old and new and old.committed and new.committed:
         diff = module_diff(old.committed, new.committed, name)
-    notes = []
+    notes, not_generated = [], None
     if new and new.module and new.committed is not None and new.committed != new.module:
         from fswgen.verification.oracle import text_difference
 
         # the same comparison as verify's generated-text stage (the committed text was read as latin-1)
         where = text_difference(new.committed.encode("latin-1"), new.module)
-        at = f"; first difference at line {where.line}" if where is not None else ""
-        notes.append(f"the committed module is not what this job generates (stale or edited{at}):"
-                     " run fswgen generate")
+        at = f": line {where.line}: `{(where.module or '(end of file)').strip()}`" if where is not None else ""
+        not_generated = (f"the committed module {new.committed_path or ''} is not what {name} generates{at}"
+                         " (stale or edited: run fswgen generate)").replace("module  is", "module is")
+        if not committed_required:
+            notes.append(not_generated)
+    elif new and new.module and new.committed is None and committed_required:
+        not_generated = f"no committed module of {name} (run fswgen generate and commit rapid_out/)"
     mb = old.metrics if old else None
     ma = new.metrics if new else None
     entry = {
@@ -465,6 +519,8 @@ def compare(name: str, old: Side | None, new: Side | None, gates: Gates, verify:
         "notes": notes,
     }
     failures = _gate_failures(entry, gates)
+    if not_generated is not None and committed_required:
+        failures.insert(0, not_generated)
     if entry["errors"]["after"]:
         failures.insert(0, "new job is refused")
     entry["gate_failures"] = failures
@@ -484,7 +540,9 @@ def review_git(root: Path, base: str, head: str | None, only: list[str]) -> dict
         for t, d in zip(trees, dirs):
             d.mkdir()
             t.materialize(d)
-        gates = load_gates(dirs[1] / "pyproject.toml", f"{trees[1].label}:pyproject.toml")
+        # the gates are the base's: the reviewed change cannot switch them off
+        gates = load_project_gates(dirs[0], trees[0].label)
+        changed_gates = gate_changes(gates, load_project_gates(dirs[1], trees[1].label))
         mods = [t.modules() for t in trees]
         jobs = sorted(set(trees[0].jobs()) | set(trees[1].jobs()))
         if only:
@@ -499,21 +557,21 @@ def review_git(root: Path, base: str, head: str | None, only: list[str]) -> dict
             sides = []
             for t, d, m in zip(trees, dirs, mods):
                 mod = module_of(j, m)
-                sides.append(None if j not in t.files else (t.files[j], m.get(mod) if mod else None, d, t.label))
+                sides.append(None if j not in t.files else (t.files[j], m.get(mod) if mod else None, d, t.label, mod))
             if sides[0] and sides[1] and sides[0][:2] == sides[1][:2]:
                 # same job file and module: unchanged unless a file it reads (a model file) changed
                 a, b = (evaluate(s[2], j, s[3], s[1], full=False) for s in sides)
                 if a.error == b.error and (a.job is None or a.job.resolved() == b.job.resolved()):
                     continue
             entries.append(_review_pair(j, sides, gates, scratch))
-    return _summary(entries, trees[0].label, trees[1].label, gates)
+    return _summary(entries, trees[0].label, trees[1].label, gates, changed_gates)
 
 
 def _review_pair(name: str, sides, gates: Gates, scratch: Path) -> dict:
-    old = evaluate(sides[0][2], name, sides[0][3], sides[0][1]) if sides[0] else None
-    new = evaluate(sides[1][2], name, sides[1][3], sides[1][1]) if sides[1] else None
+    old = evaluate(sides[0][2], name, sides[0][3], sides[0][1], committed_path=sides[0][4]) if sides[0] else None
+    new = evaluate(sides[1][2], name, sides[1][3], sides[1][1], committed_path=sides[1][4]) if sides[1] else None
     verify = _verify(sides[1][2], new, scratch) if new and new.module else None
-    entry = compare(name, old, new, gates, verify)
+    entry = compare(name, old, new, gates, verify, committed_required=True)
     entry["_traces"] = (old.trace if old else None, new.trace if new else None)
     return entry
 
@@ -566,14 +624,29 @@ def _verify_file(path: Path, side: Side) -> dict:
         rep = verify_module(path, Path(side.path))
     except (VerifyInputError, JobError) as exc:
         return {"ok": False, "text": str(exc)}
-    return {"ok": rep.ok, "text": "ok" if rep.ok else (rep.first_problem() or "failed")}
+    return {"ok": rep.ok, "text": "ok" if rep.ok else (rep.text_problem() or rep.first_problem() or "failed")}
 
 
-def _summary(entries: list[dict], base: str, head: str, gates: Gates) -> dict:
+def _summary(entries: list[dict], base: str, head: str, gates: Gates, changed_gates: list[str] = ()) -> dict:
+    """The review: its jobs, the gates (the base's) and the gates the range changes (they fail the review
+    unless the base allows it)."""
+    gates_fail = bool(changed_gates) and not gates.allow_gate_changes
     return {"base": base, "head": head,
             "gates": {"robust": gates.robust, "verify": gates.verify, "limits": gates.limits,
-                      "max_increase_pct": gates.max_increase_pct},
-            "jobs": entries, "pass": all(e["pass"] for e in entries)}
+                      "max_increase_pct": gates.max_increase_pct, "allow_gate_changes": gates.allow_gate_changes},
+            "gates_changed": list(changed_gates), "gates_changed_fail": gates_fail,
+            "jobs": entries, "pass": all(e["pass"] for e in entries) and not gates_fail}
+
+
+def gate_change_lines(rep: dict) -> list[str]:
+    """What the review says of the gates the range changes (empty: none)."""
+    changed = rep.get("gates_changed") or []
+    if not changed:
+        return []
+    verdict = ("FAIL the gates change in this range (the base's apply; allow_gate_changes is not set in"
+               f" {rep['base']})" if rep["gates_changed_fail"] else "ok   the gates change in this range"
+               f" ({rep['base']} allows it; the base's apply)")
+    return [verdict, *(f"     {c}" for c in changed)]
 
 
 # --------------------------------------------------------------------------- output
@@ -641,6 +714,10 @@ def metric_rows(entry: dict) -> list[tuple[str, str, str, str]]:
 def markdown(rep: dict) -> str:
     """The review as a pull-request comment (GitHub-flavoured markdown tables, no ANSI)."""
     out = [f"## fswgen review: {rep['base']} -> {rep['head']}", ""]
+    gate_lines = gate_change_lines(rep)
+    if gate_lines:
+        out += [("**FAIL**: " if rep["gates_changed_fail"] else "") + _md(gate_lines[0][5:]), "",
+                *(f"- `{_md(c.strip())}`" for c in gate_lines[1:]), ""]
     if not rep["jobs"]:
         out.append("No job or module changed.")
         return "\n".join(out) + "\n"
@@ -679,7 +756,7 @@ def markdown(rep: dict) -> str:
             out += [f"| {_md(n)} | {b} | {a} | {c} |" for n, b, a, c in rows]
         if e["verify"]:
             why = "" if e["verify"] == "ok" else f": {_md(e['verify_text'])}"
-            out += ["", f"verify (the new module): {e['verify']}{why}"]
+            out += ["", f"verify (the committed module): {e['verify']}{why}"]
         diff = e["module_diff"]
         if diff:
             shown = diff[:DIFF_LINES_SHOWN]
@@ -695,6 +772,8 @@ def _md(text: str) -> str:
 
 def print_text(rep: dict) -> None:
     print(f"review {rep['base']} -> {rep['head']}: {len(rep['jobs'])} job(s) changed")
+    for line in gate_change_lines(rep):
+        print(line)
     for e in rep["jobs"]:
         print(f"{'ok  ' if e['pass'] else 'FAIL'} {e['name']}: {e['verdict']}")
         for side in ("before", "after"):
@@ -760,7 +839,7 @@ def run_review(jobs: list[str], base: str | None, head: str | None) -> dict:
             raise ReviewError(f"{files[1]}: two job files (.toml) or two modules (.mod) are compared, got"
                               f" {files[0].suffix or 'no suffix'} and {files[1].suffix or 'no suffix'}")
         root = git_root(Path.cwd())
-        return review_files(files[0], files[1], load_gates((root or Path.cwd()) / "pyproject.toml"))
+        return review_files(files[0], files[1], load_project_gates(root or Path.cwd()))
     root = git_root(Path.cwd())
     if root is None:
         raise ReviewError(f"{Path.cwd()}: not in a git repository; give two job files or two modules to compare")

@@ -53,6 +53,7 @@ AFTER = {"gain": job("gain", "FswGain", design__zeta=0.8),
 
 
 cwd = contextlib.chdir
+NO_ROBUST_GATE = '[tool.fswgen.review]\nrobust = "off"\n'
 
 
 def git(repo: Path, *args: str) -> str:
@@ -80,6 +81,8 @@ def project(tmp_path_factory):
     """A git repository: commit 1 the three jobs and their modules, commit 2 one change in each."""
     repo = tmp_path_factory.mktemp("project")
     git(repo, "init", "-q")
+    # the paper's kind of design fails the robust check, the default gate: these reviews look at the rest
+    (repo / "pyproject.toml").write_text(NO_ROBUST_GATE, encoding="utf-8")
     write_jobs(repo, BEFORE)
     git(repo, "add", ".")
     git(repo, "commit", "-qm", "three jobs")
@@ -242,11 +245,12 @@ def test_working_tree_against_head_and_one_job(project, capsys):
         with cwd(project):
             rc, out, _ = run(capsys, "review", "--json")
             rep = json.loads(out)
-            assert rc == 0 and rep["base"] == "HEAD" and rep["head"] == "working tree"
+            assert rc == 1 and rep["base"] == "HEAD" and rep["head"] == "working tree"
             e = by_name(rep)["ref"]
-            # the working tree's module was not regenerated: review renders the job and says so
+            # the working tree's module was not regenerated: review renders the job, and fails the module
             assert e["module_changed"] is True
-            assert any("not what this job generates" in n for n in e["notes"])
+            assert e["gate_failures"][0].startswith("the committed module rapid_out/ref.mod is not what"
+                                                    " jobs/ref.toml generates: line "), e["gate_failures"]
             rc, out, _ = run(capsys, "review", "--base", "HEAD~1", "jobs/noise.toml", "--json")
             assert [Path(x["name"]).stem for x in json.loads(out)["jobs"]] == ["noise"]
     finally:
@@ -254,35 +258,40 @@ def test_working_tree_against_head_and_one_job(project, capsys):
     assert git(project, "status", "--porcelain") == ""  # review wrote nothing into the project
 
 
-def test_gates_from_pyproject(project, capsys):
-    """[tool.fswgen.review]: robust = "pass" fails the paper's design (exit 1); a bad key is exit 2."""
+def test_gates_from_pyproject_are_the_base_revisions(project, capsys):
+    """[tool.fswgen.review] set in the reviewed tree (the head) does not apply: the base's gates do, and the change
+    of the gates fails the review, named; a bad key is exit 2."""
     py = project / "pyproject.toml"
+    old = py.read_text(encoding="utf-8")
     try:
         py.write_text('[tool.fswgen.review]\nrobust = "pass"\n[tool.fswgen.review.limits]\nstd_N = 1.0\n',
                       encoding="utf-8")
         with cwd(project):
             rc, out, _ = run(capsys, "review", "--base", "HEAD~1", "--json")
-        assert rc == 1
-        e = by_name(json.loads(out))["gain"]
-        assert e["pass"] is False
-        assert "robust check FAILS" in e["gate_failures"]
-        assert any(f.startswith("std_N ") and "above the limit 1" in f for f in e["gate_failures"])
+        rep = json.loads(out)
+        assert rc == 1 and rep["pass"] is False and rep["gates_changed_fail"] is True
+        assert rep["gates"]["robust"] == "off"  # the base's
+        assert rep["gates_changed"] == ['robust: "off" -> "pass"', 'limits: {} -> {"std_N": 1.0}']
+        assert all(e["pass"] for e in rep["jobs"])  # the head's limits do not apply
         py.write_text('[tool.fswgen.review]\nrobustness = "pass"\n', encoding="utf-8")
         with cwd(project):
             rc, _, err = run(capsys, "review", "--base", "HEAD~1")
         assert rc == 2
         assert err.strip().splitlines() == [
             "fswgen: working tree:pyproject.toml: tool.fswgen.review.robustness: unknown key"
-            " (known: robust, verify, limits, max_increase_pct)"]
+            " (known: robust, verify, limits, max_increase_pct, allow_gate_changes)"]
     finally:
-        py.unlink()
+        py.write_text(old, encoding="utf-8")
 
 
 def test_two_job_files_without_git(tmp_path, capsys):
     old, new = tmp_path / "old.toml", tmp_path / "new.toml"
     old.write_text(toml_dumps(BEFORE["gain"]), encoding="utf-8")
     new.write_text(toml_dumps(AFTER["gain"]), encoding="utf-8")
-    with cwd(tmp_path):
+    with cwd(tmp_path):  # the robust gate is on by default: the paper's kind of design fails it
+        rc, out, _ = run(capsys, "review", "old.toml", "new.toml", "--json")
+        assert rc == 1 and json.loads(out)["jobs"][0]["gate_failures"] == ["robust check FAILS"]
+        (tmp_path / "pyproject.toml").write_text(NO_ROBUST_GATE, encoding="utf-8")
         rc, out, _ = run(capsys, "review", "old.toml", "new.toml", "--json")
     assert rc == 0
     (e,) = json.loads(out)["jobs"]
@@ -388,15 +397,15 @@ def test_two_modules(project, tmp_path, capsys):
     old.write_text(git(project, "show", "HEAD~1:rapid_out/ref.mod"), encoding="utf-8")
     with cwd(project):
         rc, out, _ = run(capsys, "review", str(old), "rapid_out/ref.mod", "--json")
-    assert rc == 0
+    assert rc == 0, json.loads(out)["jobs"][0]["gate_failures"]
     (e,) = json.loads(out)["jobs"]
     assert e["module_changed"] and "-  LOCAL CONST num REF_LEVEL := 3.7;  ! reference force, kN" in e["module_diff"]
     assert e["verify"] == "ok" and e["design"]["before"] is None and "same job file" in e["errors"]["before"]
 
 
-def test_an_edited_committed_module_is_named_with_its_first_differing_line(project, capsys):
-    """The committed module edited by hand (a line no run can see): review verifies the module the job
-    generates, and says the committed one is not it, at which line (verify's generated-text comparison)."""
+def test_an_edited_committed_module_fails_naming_its_first_differing_line(project, capsys):
+    """The committed module edited by hand (a line no run can see): the review fails, whatever the gates, naming
+    the line (verify's generated-text comparison), and verify runs on the committed file."""
     mod = project / "rapid_out" / "gain.mod"
     old = mod.read_text(encoding="utf-8")
     lines = old.split("\n")
@@ -406,9 +415,12 @@ def test_an_edited_committed_module_is_named_with_its_first_differing_line(proje
         mod.write_text("\n".join(edited), encoding="utf-8")
         with cwd(project):
             rc, out, _ = run(capsys, "review", "gain", "--json")
+        assert rc == 1
         (e,) = json.loads(out)["jobs"]
-        assert e["notes"] == [f"the committed module is not what this job generates (stale or edited; first"
-                              f" difference at line {at + 1}): run fswgen generate"]
-        assert e["verify"] == "ok" and e["module_changed"]
+        assert e["gate_failures"][0] == (f"the committed module rapid_out/gain.mod is not what jobs/gain.toml"
+                                         f' generates: line {at + 1}: `IF CDate() <> "2000-01-01" d := 9;`'
+                                         " (stale or edited: run fswgen generate)")
+        assert e["verify"] == "failed" and e["module_changed"] and not e["pass"]
+        assert e["verify_text"].startswith(f"not the module jobs/gain.toml generates: line {at + 1}: ")
     finally:
         mod.write_text(old, encoding="utf-8")
