@@ -13,11 +13,15 @@ def register(sub) -> None:
     g.add_argument("--check", action="store_true",
                    help="write nothing; exit 1 with a unified diff when a module in DIR is stale")
     g.add_argument("--force", action="store_true",
-                   help="replace a module even when its header names a different job file")
+                   help="replace a module even when its header names a different job file, or it has no fswgen"
+                        " header (a hand-written module)")
+    g.add_argument("--outside-project", action="store_true",
+                   help="allow an --out outside the project (every command writes only inside it otherwise)")
     g.set_defaults(func=cmd_generate)
 
 
 def cmd_generate(args) -> int:
     from fswgen.codegen.generate import generate
 
-    return generate(args.jobs, args.out, check=args.check, force=args.force)
+    return generate(args.jobs, args.out, check=args.check, force=args.force,
+                    outside_project=args.outside_project)

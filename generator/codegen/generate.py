@@ -11,10 +11,11 @@ Where modules go (fswgen.project). Inside a project (found upward from the
 working directory), every job writes into the project's output folder, and
 no job argument means the project's jobs; fswgen's own checkout is the
 project of the shipped jobs, whose ``rapid_out/`` refuses any other job
-without ``--out``. Without a project, modules go into ``rapid_out/`` of the
+without ``--out``; an ``--out`` outside the project is refused without
+``--outside-project``. Without a project, modules go into ``rapid_out/`` of the
 working directory and no job argument means the shipped jobs. An existing
-module whose header names a different job file is not replaced without
-``--force``.
+module whose header names a different job file, or that has no fswgen header
+at all (a hand-written module), is not replaced without ``--force``.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from pathlib import Path
 from fswgen.files import InputFileError, check_output_dir, read_input_head, stale_temp_files, write_atomic
 from fswgen.job import JOBS_DIR, Job, JobError, load_job, shipped_jobs
 from fswgen.project import DEFAULTS, Project, find_project, label_candidates, shown
+from fswgen.reference.input_error import InputError
 from fswgen.codegen.render import RenderError, job_label, render
 
 #: the output folder without a project: rapid_out/ of the working directory
@@ -64,7 +66,8 @@ def default_out_dir(job: Job, project: Project | None) -> Path:
         return DEFAULT_OUT
     if project.holds_shipped_jobs and not is_shipped(job):
         raise JobError(job.path, "", "not a shipped job (generator/jobs/): its module does not go into the checkout's"
-                       " rapid_out/, which holds the shipped modules; give --out DIR")
+                       " rapid_out/, which holds the shipped modules; give --out DIR (and --outside-project for a"
+                       " folder outside the checkout)")
     return project.out_dir
 
 
@@ -120,8 +123,13 @@ def _same_file(label: str, job: Job, module: Path) -> bool:
 
 
 def _check_origin(path: Path, job: Job) -> None:
-    label = module_origin(path) if path.exists() else None
-    if label is not None and not _same_file(label, job, path):
+    if not path.is_file():  # missing, or not a file: the write names what it is
+        return
+    label = module_origin(path)
+    if label is None:
+        raise JobError(job.path, "", f"{shown(path)} has no fswgen header (a module fswgen did not write);"
+                       " --force replaces it")
+    if not _same_file(label, job, path):
         raise JobError(job.path, "", f"{shown(path)} was generated from {label}, a different job file;"
                        " --force replaces it")
 
@@ -145,13 +153,30 @@ def _check(plan: dict[Path, dict[str, tuple[str, Job]]], *, orphans: str | None)
     return 1 if failed else 0
 
 
-def generate(names: list[str], out: str | None = None, *, check: bool = False, force: bool = False) -> int:
+class OutsideProjectError(InputError):
+    """An --out outside the project, without --outside-project."""
+
+
+def check_inside_project(out: str | None, project: Project | None, outside_project: bool) -> None:
+    """Every command writes inside the project: an explicit --out elsewhere needs --outside-project."""
+    if out is None or project is None or outside_project:
+        return
+    if project.relative(out) is None:
+        raise OutsideProjectError(f"{out}: --out: outside the project {project.root}; give --outside-project"
+                                  " to write there")
+
+
+def generate(names: list[str], out: str | None = None, *, check: bool = False, force: bool = False,
+             outside_project: bool = False) -> int:
     """`fswgen generate NAME...`: render the jobs named (default: the project's, else the shipped ones) and write the
-    modules that changed; check: write nothing, exit 1 with a diff when one is stale."""
+    modules that changed; check: write nothing, exit 1 with a diff when one is stale. outside_project: an --out
+    outside the project is allowed."""
     project = find_project()
     paths = names or (project.jobs() if project is not None else shipped_jobs())
     jobs = [load_job(p) for p in paths]
     modules = render_jobs(jobs)  # everything renders before anything is written
+    if not check:
+        check_inside_project(out, project, outside_project)
     # {folder: {module name: (text, job)}}, in the jobs' order
     plan: dict[Path, dict[str, tuple[str, Job]]] = {}
     for job in jobs:

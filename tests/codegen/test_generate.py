@@ -354,7 +354,7 @@ def test_standalone_module_has_a_main_that_calls_the_entry_routine():
 # ----------------------------------------------------------------- command line
 def test_cli_generate_check_and_atomicity(tmp_path, capsys):
     out = tmp_path / "out"
-    assert main(["generate", "--out", str(out)]) == 0
+    assert main(["generate", "--out", str(out), "--outside-project"]) == 0  # from the checkout, into tmp_path
     names = sorted(p.name for p in out.glob("*.mod"))
     assert names == sorted(p.name for p in RAPID_OUT.glob("*.mod"))
     for n in names:
@@ -379,12 +379,15 @@ def test_cli_generate_check_and_atomicity(tmp_path, capsys):
     bad.write_text(good.read_text().replace('module = "FswFig7"', 'module = "FswFig7"\ntarget = "s4c"'))
     before = (out / "fig7_constant.mod").read_bytes()
     (out / "fig7_constant.mod").write_text("edited\n")
-    assert main(["generate", "--out", str(out), str(good), str(bad)]) == 2
+    assert main(["generate", "--out", str(out), "--outside-project", str(good), str(bad)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "bad_s4c.toml: robot.log_device: required for target s4c" in err
     assert (out / "fig7_constant.mod").read_text() == "edited\n"
     assert not (out / "bad_s4c.mod").exists()
-    assert main(["generate", "--out", str(out), str(good)]) == 0
+    # the edited file has no fswgen header any more: replaced only with --force
+    assert main(["generate", "--out", str(out), "--outside-project", str(good)]) == 2
+    assert "fig7_constant.mod has no fswgen header" in capsys.readouterr().err
+    assert main(["generate", "--out", str(out), "--outside-project", "--force", str(good)]) == 0
     assert (out / "fig7_constant.mod").read_bytes() == before
     assert not list(out.glob(".*.tmp"))
 

@@ -194,7 +194,7 @@ def test_the_generated_text_stage_passes_the_job_module_wherever_the_job_lies(tm
     job = tmp_path / "jobs" / "fig7_copy.toml"
     job.parent.mkdir()
     job.write_text(FIG7_JOB.read_text(encoding="utf-8"), encoding="utf-8")
-    r = fswgen("generate", job, "--out", tmp_path / "out", cwd=REPO_ROOT)
+    r = fswgen("generate", job, "--out", tmp_path / "out", "--outside-project", cwd=REPO_ROOT)
     assert r.returncode == 0, r.stdout + r.stderr
     rep = verify_module(tmp_path / "out" / "fig7_copy.mod")
     assert rep.ok, rep.first_problem()
