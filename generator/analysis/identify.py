@@ -265,8 +265,13 @@ def identify(paths, *, P0: float = DEFAULTS["P0"], reset_fraction: float = DEFAU
             f_reg, x_reg = f - float(np.mean(f[first.steady])), x - x[first.first]
         else:
             f_reg, x_reg = f, x
-        r = rls_identify(f_reg, x_reg, nd=nd, P0=P0, reset_fraction=reset_fraction, start=start)
+        with np.errstate(over="ignore", invalid="ignore"):  # an overflow is named below, in one line
+            r = rls_identify(f_reg, x_reg, nd=nd, P0=P0, reset_fraction=reset_fraction, start=start)
         m = r.to_model(nd, T_s)
+        if not all(math.isfinite(c) for c in (m.a1, m.a2, m.b1, m.b2)):
+            # a P0 near the float range overflows P in the first updates
+            raise LogError(lg.path, None, f"the RLS estimate is not finite with P0={P0:g}: give a smaller --P0"
+                           f" (default {DEFAULTS['P0']:g})")
         results.append(r)
         fit = simulate_model(m, x, float(np.mean(f[lg.segments[0].steady])))
         err = f[start:] - fit[start:]

@@ -67,6 +67,8 @@ def _run(params, reference, forces, precision: str) -> dict[str, np.ndarray]:
 def impulse_l1(params, reference, forces, signals, eps: float = 1e-6) -> dict[str, float]:
     """l1 norm of each signal's response to a unit impulse in the force, along the replayed trajectory."""
     n = min(len(forces), IMPULSE_AT + IMPULSE_SAMPLES)
+    if n <= IMPULSE_AT:  # a log that ends before the impulse: no later sample can respond to it
+        return {s: 0.0 for s in signals}
     base = np.asarray(forces[:n], dtype=float)
     pert = base.copy()
     pert[IMPULSE_AT] += eps

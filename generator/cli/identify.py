@@ -3,13 +3,18 @@
 from __future__ import annotations
 
 
+#: the largest P(0) identify accepts: from about 1e15 the first RLS updates lose the logs' digits (step test 1
+#: then gives an unstable model with a fit error of 1e25 kN), and near 1e308 P overflows
+P0_MAX = 1e12
+
+
 def register(sub) -> None:
     p = sub.add_parser("identify", help="the dynamic and static models from step-test logs (eqs. 5-16)")
     p.add_argument("logs", nargs="+", metavar="LOG.csv")
     p.add_argument("--out", metavar="MODEL.toml", help="write [model] and [static] to this file")
     p.add_argument("--json", action="store_true")
     p.add_argument("--plot", metavar="DIR", help="write the Fig. 3 style fit of each run and a summary to DIR")
-    p.add_argument("--P0", type=float, help="P(0) = P0 I (paper: 100; default 1e8)")
+    p.add_argument("--P0", type=float, help="P(0) = P0 I, at most 1e12 (paper: 100; default 1e8)")
     p.add_argument("--reset-fraction", type=float,
                    help="reset P when a diagonal < fraction * P0 (paper: 0.1; default 0 = never)")
     p.add_argument("--deviation", action="store_true", help="regress deviations from the first steady segment")
@@ -26,8 +31,8 @@ def _check_args(args) -> None:
 
     from fswgen.job import JobError
 
-    if not (args.P0 > 0 and math.isfinite(args.P0)):
-        raise JobError("identify", "--P0", f"must be > 0, got {args.P0:g}")
+    if not (0 < args.P0 <= P0_MAX and math.isfinite(args.P0)):
+        raise JobError("identify", "--P0", f"must be in (0, {P0_MAX:g}], got {args.P0:g}")
     if not 0 <= args.reset_fraction < 1:
         raise JobError("identify", "--reset-fraction", f"must be in [0, 1), got {args.reset_fraction:g}")
     if not 0 <= args.nd <= 50:

@@ -92,15 +92,8 @@ def compare_run(stage: StageResult, job: Job, run, expected: ReferenceRun, colum
         stage.add(Mismatch(name, None, "motion", problem, "as the job says"))
     if pendant is not None and run.result.tp_lines != pendant:
         stage.add(Mismatch(name, None, "motion", f"teach pendant {run.result.tp_lines}", f"{pendant}"))
-    log_name = job.log_file
-    text = run.file_text(log_name)
-    if text is None:
-        stage.add(Mismatch(name, None, "log", f"no file {log_name}", f"{log_name} written"))
-        return None
-    try:
-        log = parse_log(text, log_name)
-    except LogError as exc:
-        stage.add(Mismatch(name, None, "log", str(exc), "a readable log"))
+    log = read_run_log(stage, job, run)
+    if log is None:
         return None
     for key, want in oracle.expected_meta(job).items():
         got = log.meta.get(key)
@@ -124,6 +117,23 @@ def compare_run(stage: StageResult, job: Job, run, expected: ReferenceRun, colum
         if a != b:
             stage.add(Mismatch(name, k, f"CorrWrite .{job.wiring().corr_axis}", repr(a), repr(b)))
     return log
+
+
+def read_run_log(stage: StageResult, job: Job, run):
+    """The run's log, parsed; None after a mismatch that says why there is none (a run that hit the
+    interpreter's time cap before its first sample says so: the log is the run's, not a file the user gave)."""
+    log_name = job.log_file
+    text = run.file_text(log_name)
+    problem, want = f"no file {log_name}", f"{log_name} written"
+    if text is not None:
+        try:
+            return parse_log(text, log_name)
+        except LogError as exc:
+            problem, want = str(exc), "a readable log"
+    if run.result.stop_reason == "max_time":
+        problem, want = "the run hit the interpreter's time cap before the first sample", "samples logged"
+    stage.add(Mismatch(stage.name, None, "log", problem, want))
+    return None
 
 
 def check_envelope(stage: StageResult, job: Job, run, log, slack_mm: float = 0.0) -> None:
@@ -505,10 +515,12 @@ class LateSamples(Stage):
         run = ctx.run(job.plant(ctx.seed), trap_statement_cost_s=0.0, trap_io_cost_s=(T + extra_s) / io_per_trap,
                       trap_time_advances_clock=True)
         expected = ctx.nominal_expected
-        text = run.file_text(job.log_file)
-        log = parse_log(text, job.log_file) if text is not None else None
-        if log is None or len(log) < 2:
-            stage.add(Mismatch(stage.name, None, "log", "no samples", "samples"))
+        log = read_run_log(stage, job, run)
+        if log is None:
+            return
+        if len(log) < 2 or len(run.moves) < 3:
+            stage.add(Mismatch(stage.name, None, "log", f"{len(log)} sample(s), {len(run.moves)} motion(s)",
+                               "samples along a traverse"))
             return
         stage.samples = len(log)
         t0 = run.moves[2]["t_start_s"]  # the clock starts with the ITimer, at the start of the traverse
@@ -564,10 +576,8 @@ class StopMidTraverse(Stage):
             bad("path correction", f"still connected: {res.connected_corrections}", "disconnected (CorrDiscon)")
         if res.open_files:
             bad("log file", f"still open: {res.open_files}", "closed")
-        text = run.file_text(job.log_file)
-        log = parse_log(text, job.log_file) if text is not None else None
-        if log is None or len(log) == 0:
-            bad("log", "no samples", "the samples until the stop")
+        log = read_run_log(stage, job, run)
+        if log is None:
             return
         stage.samples = len(log)
         rows = ctx.nominal_expected.rows

@@ -138,3 +138,22 @@ def test_bad_logs_one_line_exit_2(case, logs, tmp_path, capsys):
 def test_bad_option_exit_2(logs, capsys):
     assert main(["identify", str(logs[0]), "--P0", "-1"]) == 2
     assert "--P0" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("P0", ["1e308", "1e15"])
+def test_a_p0_that_overflows_or_drowns_the_data_is_exit_2_one_line(logs, capsys, P0):
+    """1e308 overflowed P (a LinAlgError traceback); 1e15 loses the logs' digits (a model with a 1e25 kN fit
+    error). Both are refused with the bound; the bound itself still identifies."""
+    assert main(["identify", str(logs[0]), "--P0", P0]) == 2
+    err = capsys.readouterr().err
+    assert err.strip().splitlines() == [f"fswgen: identify: --P0: must be in (0, 1e+12], got {float(P0):g}"], err
+    rep = identify(logs[:1], P0=1e12)
+    assert rep["runs"][0]["fit_rms_kN"] < 0.1
+
+
+def test_an_rls_estimate_that_overflows_is_one_line(logs):
+    """The analysis names an estimate that is not finite (a caller that passes a huge P0 past the command line)."""
+    from fswgen.analysis.logs import LogError
+
+    with pytest.raises(LogError, match="the RLS estimate is not finite with P0=1e\\+308: give a smaller --P0"):
+        identify(logs[:1], P0=1e308)

@@ -146,3 +146,14 @@ def test_ignore_provenance_passes_and_says_so(fig8_log, tmp_path, capsys):
     assert rep["provenance"]["hash"] == {"log": "0123456789abcdef", "job": load_job("fig8_steps").source_hash,
                                          "match": False}
     assert rep["provenance"]["module"]["match"] and rep["provenance"]["job"]["match"]
+
+
+def test_a_log_of_one_sample_replays(fig8_log, tmp_path, capsys):
+    """One sample row: the impulse response used for the tolerances has no later sample (it was an IndexError)."""
+    lines = fig8_log.read_text().splitlines()
+    h = next(i for i, line in enumerate(lines) if line.startswith("k,"))
+    one = tmp_path / "one.csv"
+    one.write_text("\n".join(lines[:h + 2]) + "\n")
+    assert main(["replay", str(one), "--job", "fig8_steps"]) == 0
+    out = capsys.readouterr().out
+    assert "1 samples" in out.splitlines()[0] and out.splitlines()[-1].startswith("ok:"), out

@@ -116,3 +116,24 @@ def test_a_file_other_than_the_log_fails_verify(tmp_path):
     files = next(s for s in rep.stages if s.name == "files")
     assert not files.ok and files.first.module == "wrote other.mod", files.first
     assert not rep.passed(accept_edited=True)
+
+
+def test_a_run_that_hits_the_time_cap_before_its_first_sample_is_a_fail_line(tmp_path, monkeypatch, capsys):
+    """A wait longer than the interpreter's time cap after the log is opened: the log has its header and no
+    sample. Each stage says so in its result (before: exit 2 naming the log file, which the user never gave)."""
+    from fswgen.cli import main
+    from fswgen.verification import stages
+
+    short = stages.StageList("weld", (stages.GENERATED_TEXT, stages.CLOSED_LOOP, stages.LateSamples(),
+                                      stages.STOP_MID_TRAVERSE))
+    monkeypatch.setattr(stages, "stages_for", lambda job: short)  # the stages that read a log, not all 21 runs
+    mod = edited(tmp_path, "    ! Approach above the start point", "    WaitTime 4000;")
+    capsys.readouterr()
+    assert main(["verify", "--edited", str(mod), "--job", str(FIG7_JOB)]) == 1
+    out = capsys.readouterr().out
+    assert out.startswith("FAIL (hand-edited) ") and "DIFFERS in closed loop, late samples" in out, out
+    rep = verify_module(mod, FIG7_JOB, edited=True)
+    for name in ("late samples",):  # (stop mid-traverse finds no traverse to stop first)
+        (stage,) = [s for s in rep.stages if s.name == name]
+        assert stage.first.line() == (f"{name}: log: module the run hit the interpreter's time cap before the first"
+                                      " sample, reference samples logged"), stage.first
