@@ -140,7 +140,8 @@ def _check_modulecheck_numbers(job: Job) -> None:
 
 def _check_guards(job: Job) -> None:
     g, path = job["guards"], job.path
-    if not g["sensor_min_kN"] < g["force_abort_kN"] <= g["sensor_max_kN"]:
+    # a kind without a force maximum (the correction test in air) has no such order to keep
+    if "force_abort_kN" in g and not g["sensor_min_kN"] < g["force_abort_kN"] <= g["sensor_max_kN"]:
         raise JobError(path, "guards.force_abort_kN",
                        f"must lie in (guards.sensor_min_kN, guards.sensor_max_kN] ="
                        f" ({g['sensor_min_kN']:g}, {g['sensor_max_kN']:g}], got {g['force_abort_kN']:g}")
@@ -192,7 +193,7 @@ def _check_robot(job: Job) -> None:
 def _check_cross(job: Job) -> None:
     path = job.path
     lim = job["limits"]
-    if lim["depth_min_mm"] >= lim["depth_max_mm"]:
+    if "depth_min_mm" in lim and lim["depth_min_mm"] >= lim["depth_max_mm"]:  # a kind in air has no depth limits
         raise JobError(path, "limits.depth_min_mm", f"must be below limits.depth_max_mm ({lim['depth_max_mm']:g})")
     _check_texts(job)
     _check_robot(job)
