@@ -26,6 +26,19 @@ from fswgen.reference.rapid import Hooks, RunResult, VirtualController, load_pro
 
 AXES = {"x": 0, "y": 1, "z": 2}
 
+#: the wall-clock budget of a cell run grows with the weld: the interpreter's fixed budget (MAX_WALL_S, which
+#: bounds an untrusted program) plus this much per sample, some 50 times what a sample costs on a loaded 2-core
+#: machine, so that a long weld (up to the envelope's 36,000 samples) is never cut short by a slow machine
+WALL_S_PER_SAMPLE = 2e-3
+
+
+def wall_budget_s(samples: int) -> float:
+    """The wall-clock budget (VirtualController's max_wall_s) of a cell run of a module that takes ``samples``
+    samples."""
+    from fswgen.reference.rapid.controller import MAX_WALL_S
+
+    return MAX_WALL_S + WALL_S_PER_SAMPLE * max(0, samples)
+
 
 @dataclass(frozen=True)
 class Wiring:

@@ -157,6 +157,11 @@ def cmd_run(args) -> int:
                 if "entry" not in inspect.signature(run_cell).parameters:
                     raise RunInputError("--entry with --job: this cell runs main only")
                 settings["entry"] = args.entry
+            if "max_wall_s" not in settings:  # a long weld is not cut short: its budget grows with its samples
+                from fswgen.reference.cell import wall_budget_s
+                from fswgen.verification.oracle import expected_samples
+
+                settings["max_wall_s"] = wall_budget_s(expected_samples(job))
             run = run_cell(program, job.wiring(), plant, files_dir=files_dir, tpwrite=tp,
                            devices=job.file_devices(), **settings)
             result = run.result

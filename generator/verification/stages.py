@@ -19,7 +19,7 @@ from typing import Callable
 from fswgen.analysis.logs import LogError, parse_log
 from fswgen.job import Job
 from fswgen.reference import module_contract as contract
-from fswgen.reference.cell import FaultySensor, RecordedForce, run_cell
+from fswgen.reference.cell import FaultySensor, RecordedForce, run_cell, wall_budget_s
 from fswgen.reference.f32 import f32
 from fswgen.reference.rapid.controller import VirtualController
 from fswgen.reference.module_contract import (
@@ -73,7 +73,9 @@ class VerifyRun:
         return self.expected()
 
     def run(self, plant, **options):
-        """The module in the cell on ``plant`` (options: fswgen.reference.cell.run_cell's)."""
+        """The module in the cell on ``plant`` (options: fswgen.reference.cell.run_cell's), within a wall-clock
+        budget that grows with the job's samples."""
+        options.setdefault("max_wall_s", wall_budget_s(self.n))
         return run_cell(self.program, self.job.wiring(), plant, devices=self.job.file_devices(), **options)
 
     @cached_property

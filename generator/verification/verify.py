@@ -20,10 +20,11 @@ from pathlib import Path
 from fswgen.job import Job, JobError, load_job
 from fswgen.files import InputFileError, read_input_text
 from fswgen.project import DEFAULTS, find_project, resolve_label, shown, tolerances_file
-from fswgen.reference.cell import cell_program, load_cell, run_cell_task
+from fswgen.reference.cell import cell_program, load_cell, run_cell_task, wall_budget_s
 from fswgen.reference import module_contract as contract
 from fswgen.reference.rapid import RapidError
 from fswgen.reference.input_error import InputError
+from fswgen.verification.oracle import expected_samples
 from fswgen.verification.report import Report, StageResult
 from fswgen.verification.stages import (
     GENERATED_TEXT, VerifyRun, compare_against, stages_for, verify_program,
@@ -150,7 +151,8 @@ def verify_cell(module_paths, main_path: Path | None = None, seed: int | None = 
         raise VerifyInputError(str(exc)) from None
     welds = {j.entry_routine: (j.wiring(), j.plant(seed)) for j in jobs}
     devices = sorted({d for j in jobs for d in j.file_devices()})
-    runs = run_cell_task(program, welds, devices=devices)
+    runs = run_cell_task(program, welds, devices=devices,
+                         max_wall_s=wall_budget_s(sum(expected_samples(j) for j in jobs)))
     reports, tolerances = [], load_tolerances()
     for (text, name), job in zip(texts, jobs):
         report = Report(module=name, job=job.display_path, kind=job.kind)
