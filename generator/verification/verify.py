@@ -25,7 +25,7 @@ from fswgen.reference import module_contract as contract
 from fswgen.reference.rapid import RapidError
 from fswgen.reference.input_error import InputError
 from fswgen.verification.oracle import expected_samples
-from fswgen.verification.report import Report, StageResult
+from fswgen.verification.report import Mismatch, Report, StageResult
 from fswgen.verification.stages import (
     GENERATED_TEXT, VerifyRun, compare_against, stages_for, verify_program,
 )
@@ -117,14 +117,17 @@ def verify_module(path: Path, job_path: Path | None = None, seed: int | None = N
 
 
 # --------------------------------------------------------------------------- a cell of several modules
-def verify_cell(module_paths, main_path: Path | None = None, seed: int | None = None) -> list[Report]:
+def verify_cell(module_paths, main_path: Path | None = None, seed: int | None = None,
+                edited: bool = False) -> list[Report]:
     """Several generated modules in one task, as a production cell loads them, with the cell's main
     program ``main_path`` (default: a main calling each module's entry routine in turn).
 
     Each module's job comes from its header; while its entry routine runs, the sensor and the path
     correction are that job's plant's. Every weld module the main program ran is compared with the
     reference model (log in its own file, corrections, pendant, motions, envelope); a module the
-    main program did not call gets a note.
+    main program did not call gets a note. A module whose text is not its job's fails, and then the cell is
+    not run at all (every module's report says why), unless ``edited``: the behaviour of a hand-edited
+    module is then compared, and its report says it is not proven.
     """
     texts, jobs = [], []
     for path in map(Path, module_paths):
@@ -149,16 +152,28 @@ def verify_cell(module_paths, main_path: Path | None = None, seed: int | None = 
                             main_calls=None if main else [j.entry_routine for j in jobs])
     except RapidError as exc:
         raise VerifyInputError(str(exc)) from None
+    reports, tolerances = [], load_tolerances()
+    contexts = []
+    for (text, name), job in zip(texts, jobs):
+        report = Report(module=name, job=job.display_path, kind=job.kind)
+        reports.append(report)
+        report.edited = edited
+        ctx = VerifyRun(program, text, job, seed, report, stages_for(job), tolerances)
+        GENERATED_TEXT.check(ctx)
+        contexts.append(ctx)
+    foreign = [r.module for r in reports if r.hand_edited]
+    if foreign and not edited:  # the proof is of the files: a cell holding a module that is not its job's is not run
+        for r in reports:
+            r.stages.append(StageResult("cell", proves="the cell's task runs only modules that are their jobs' text"))
+            r.stages[-1].add(Mismatch("cell", None, "not run", f"{', '.join(foreign)} not its job's module",
+                                      "every module its job's text (or --edited)"))
+        return reports
     welds = {j.entry_routine: (j.wiring(), j.plant(seed)) for j in jobs}
     devices = sorted({d for j in jobs for d in j.file_devices()})
     runs = run_cell_task(program, welds, devices=devices,
                          max_wall_s=wall_budget_s(sum(expected_samples(j) for j in jobs)))
-    reports, tolerances = [], load_tolerances()
-    for (text, name), job in zip(texts, jobs):
-        report = Report(module=name, job=job.display_path, kind=job.kind)
-        reports.append(report)
-        ctx = VerifyRun(program, text, job, seed, report, stages_for(job), tolerances)
-        GENERATED_TEXT.check(ctx)
+    for ctx in contexts:
+        job, report = ctx.job, ctx.report
         run = runs[job.entry_routine]
         if not run.motions:
             report.notes.append(f"{job.entry_routine} was not called by the cell's main program")

@@ -40,8 +40,19 @@ def test_a_cell_run_notices_a_changed_module(tmp_path):
     bad.write_text((OUT / "fig8_steps.mod").read_text().replace("  LOCAL CONST num G2 := ",
                                                                 "  LOCAL CONST num G2 := 0.01 + "))
     assert bad.read_text() != (OUT / "fig8_steps.mod").read_text()
+    fig7, fig8 = verify_cell([OUT / "fig7_constant.mod", bad], CELL_MAIN, edited=True)
+    assert fig7.ok and fig8.hand_edited and not fig8.behaviour_ok
+
+
+def test_a_cell_holding_a_module_that_is_not_its_jobs_is_not_run(tmp_path):
+    # the proof is of the files: without --edited a cell with one foreign module proves none of them
+    bad = tmp_path / "fig8_steps.mod"
+    bad.write_text((OUT / "fig8_steps.mod").read_text().replace("  LOCAL CONST num G2 := ",
+                                                                "  LOCAL CONST num G2 := 0.01 + "))
     fig7, fig8 = verify_cell([OUT / "fig7_constant.mod", bad], CELL_MAIN)
-    assert fig7.ok and not fig8.behaviour_ok
+    assert not fig7.ok and not fig8.ok and fig8.hand_edited and not fig7.hand_edited
+    assert [s.name for s in fig7.stages] == ["generated text", "cell"]
+    assert "fig8_steps.mod not its job's module" in fig7.stages[-1].first.module
 
 
 def test_the_same_names_in_two_modules_load_only_because_they_are_local():
