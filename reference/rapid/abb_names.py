@@ -131,7 +131,7 @@ ERR_HAND_NOTCALIBRATED
 ERR_ILLDIM ERR_ILLQUAT ERR_ILLRAISE ERR_INOISSAFE ERR_INOMAX ERR_INT_MAXVAL ERR_INT_NOTVAL
 ERR_INVDIM ERR_IODISABLE ERR_IODN_TIMEOUT ERR_IOENABLE ERR_IOERROR ERR_LINKREF ERR_LOADED
 ERR_LOADID_FATAL ERR_LOADID_RETRY ERR_LOADNO_INUSE ERR_LOADNO_NOUSE ERR_MAXINTVAL ERR_MODULE
- ERR_MOD_NOTLOADED ERR_MOTIONSUP ERR_MSG_PENDING ERR_NAME_INVALID ERR_NEGARG
+ ERR_MOD_NOTLOADED ERR_MSG_PENDING ERR_NAME_INVALID ERR_NEGARG
 ERR_NORUNUNIT ERR_NOTARR ERR_NOTEQDIM ERR_NOTINTVAL ERR_NOTPRES ERR_NOTSAVED ERR_NOT_MOVETASK
 ERR_NUM_LIMIT ERR_NUMOVERFLOW ERR_OUTOFBND ERR_OUTSIDE_REACH ERR_OVERFLOW ERR_PATH
 ERR_PATHDIST ERR_PATH_STOP ERR_PERSSUPSEARCH ERR_PID_MOVESTOP ERR_PID_RAISE_PP ERR_PRGMEMFULL
@@ -149,6 +149,47 @@ ERR_WHLSEARCH ERR_WOBJ_MOVING
 ERR_SOCK_ADDR_INVALID ERR_SOCK_IS_BOUND ERR_SOCK_IS_CONN ERR_SOCK_NOT_BOUND ERR_SOCK_NOT_CONN
 ERR_SOCK_UNSPEC ERR_UI_INITVALUE ERR_UI_MAXMIN ERR_UI_NOTINT
 """)
+
+# ---------------------------------------------------------------- RobotWare options
+# Types, instructions and functions that come with a RobotWare option, not with the base system
+# (recalled from the option manuals' tables of contents: "Externally Guided Motion", "Arc and
+# Arc Sensor", "BullsEye", "SmarTac", "World Zones", "Path Recovery", "Multitasking"): a program
+# using one is refused with ``not supported by this interpreter: NAME (option OPTION)``. A name of
+# the base lists above that belongs to an option is named here too (its option is added to the
+# message); a name that is only here is no base name of ``ALL``.
+def _option(option: str, kind: str, text: str) -> dict:
+    return {key: (kind, name, option) for key, name in _names(text).items()}
+
+
+OPTIONS: dict = {
+    **_option("Externally Guided Motion", "type", "egmident egm_minmax egmstate egmstopmode egmframetype"
+              " egm_pose egm_joints"),
+    **_option("Externally Guided Motion", "instruction", "EGMGetId EGMReset EGMSetupAI EGMSetupAO EGMSetupGI"
+              " EGMSetupLTAPP EGMSetupUC EGMActJoint EGMActMove EGMActPose EGMRunJoint EGMRunPose EGMMoveL"
+              " EGMMoveC EGMStop EGMStreamStart EGMStreamStop"),
+    **_option("Externally Guided Motion", "function", "EGMGetState"),
+    **_option("Arc", "type", "seamdata welddata weavedata arcdata trackdata adaptdata"),
+    **_option("Arc", "instruction", "ArcL ArcC ArcLStart ArcLEnd ArcCStart ArcCEnd ArcL1 ArcL2 ArcC1 ArcC2"
+              " ArcRefresh ArcKill ArcMoveExtJ"),
+    **_option("BullsEye", "type", "be_device be_scan be_tooldesign"),
+    **_option("BullsEye", "instruction", "BECheckTcp BESetupToolJ BEUpdateTcp BERefPointer BEDebugState"),
+    **_option("SmarTac", "type", "smartac_data"),
+    **_option("SmarTac", "instruction", "Search_1D Search_Part PDispAdd"),
+    **_option("World Zones", "instruction", "WZBoxDef WZCylDef WZDisable WZDOSet WZEnable WZFree"
+              " WZHomeJointDef WZLimJointDef WZLimSup WZSphDef WZSuppress"),
+    **_option("World Zones", "type", "wzstationary wztemporary shapedata"),
+    **_option("Path Recovery", "instruction", "PathRecMoveBwd PathRecMoveFwd PathRecStart PathRecStop"),
+    **_option("Path Recovery", "function", "PathRecValidBwd PathRecValidFwd"),
+    **_option("Multitasking", "instruction", "WaitSyncTask"),
+    **_option("Multitasking", "function", "TestAndSet"),
+    **_option("Multitasking", "type", "syncident tasks"),
+}
+
+
+def option_of(name: str):
+    """(kind, ABB's spelling, option) of a RobotWare option's name, or None."""
+    return OPTIONS.get(name.lower())
+
 
 # Names the interpreter defines that are not ABB's (as recalled), by kind.
 EXTENSIONS = {

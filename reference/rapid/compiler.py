@@ -167,9 +167,10 @@ class Compiler(StatementCompiler, ExpressionCompiler):
 
     def check_abb(self, node, name, kinds):
         """Refuse ``name`` as not supported when it is ABB's (of one of ``kinds``) but not implemented."""
-        found = abb_names.abb_name(name)
+        found = abb_names.abb_name(name) or abb_names.option_of(name)
         if found is not None and found[0] in kinds and name.lower() not in registry.implemented(found[0]):
-            self.not_supported(node, found[1])
+            option = abb_names.option_of(name)
+            self.not_supported(node, found[1] + (f" (option {option[2]})" if option else ""))
 
     # ------------------------------------------------------------ lookups
     def lookup_data(self, key: str) -> Optional[Sym]:
@@ -758,7 +759,7 @@ def _record_types(comps: list, shared: _Shared) -> dict:
                     raise RapidSemanticError(c.fn, line, col, f"unknown data type '{tname}'")
             elif t == "dnum" and c.target == "s4c":
                 raise UnsupportedConstruct(c.fn, line, col, "dnum is not available on target s4c")
-            elif t in OPAQUE or t in SIGNALS or t == "switch":
+            elif (t in OPAQUE and t not in RECORD_OPAQUE) or t in SIGNALS or t == "switch":
                 raise RapidSemanticError(c.fn, line, col, f"a record component cannot be of type {t}")
             elif not known_type(t):
                 raise RapidSemanticError(c.fn, line, col, f"unknown data type '{tname}'")
@@ -778,6 +779,12 @@ def _record_types(comps: list, shared: _Shared) -> dict:
                     seen.add(t)
                     stack.append(t)
     return table
+
+
+# Non-value types a RECORD may have as a component: public programs declare records of a header
+# and a rawbytes payload for socket messages (DESIGN.md, "Records"); the component is copied with
+# the record (runtime.COPIED_OBJECTS).
+RECORD_OPAQUE = frozenset({"rawbytes"})
 
 
 def _compile_modules(modules, comps, shared, target, short_circuit, error_without_handler, errors) -> Program:

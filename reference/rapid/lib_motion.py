@@ -158,7 +158,8 @@ builtin("VelSet", "instruction", "num Override, num Max", code=_setting("_b_vels
         errors=("ERR_ARGVALERR",))
 builtin("AccSet", "instruction", "num Acc, num Ramp",
         code=_setting("_b_accset", "acc", "ramp"), errors=("ERR_ARGVALERR",))
-for _name, _switches in (("ConfL", ("On", "Off")), ("ConfJ", ("On", "Off")), ("SingArea", ("Wrist", "Arm", "Off"))):
+for _name, _switches in (("ConfL", ("On", "Off")), ("ConfJ", ("On", "Off")),
+                         ("SingArea", ("Wrist", "LockAxis4", "Arm", "Off"))):
     builtin(_name, "instruction", " | ".join(f"\\switch {w}" for w in _switches),
             code=_setting(f"_b_{_name.lower()}", *(f"\\{w.lower()}" for w in _switches)))
 
@@ -237,8 +238,9 @@ class MotionMixin:
     def _b_confj(self, on, off, fname, line):
         self._switch_setting("ConfJ", fname, line, On=on, Off=off)
 
-    def _b_singarea(self, wrist, arm, off, fname, line):
-        self._switch_setting("SingArea", fname, line, Wrist=wrist, Arm=arm, Off=off)
+    def _b_singarea(self, wrist, lockaxis4, arm, off, fname, line):
+        # \LockAxis4 (RobotWare 6, SingArea page as recalled): recorded as the other modes
+        self._switch_setting("SingArea", fname, line, Wrist=wrist, LockAxis4=lockaxis4, Arm=arm, Off=off)
 
     def _world(self, trans, wobj):
         p = list(trans)

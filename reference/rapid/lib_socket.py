@@ -85,6 +85,14 @@ class RawBytes:
     def __repr__(self):
         return f"<rawbytes {len(self.data)}>"
 
+    def copy(self):
+        new = RawBytes()
+        new.data = bytearray(self.data)
+        return new
+
+
+RT.COPIED_OBJECTS.add(RawBytes)
+
 
 _STATUS = {"created": 1.0, "connected": 2.0, "bound": 3.0, "listening": 4.0, "closed": 5.0}
 # inttypes of \\IntX (a num alias): the size in bytes, negative for the signed types (recalled)

@@ -99,7 +99,8 @@ builtin("Stop", "instruction", "\\switch NoRegain", code=call("_b_stop"))
 builtin("clock", "type", value=Clock)
 for _name in ("ClkReset", "ClkStart", "ClkStop"):
     builtin(_name, "instruction", "VAR clock Clock", code=call(f"_b_{_name.lower()}", "clock"))
-builtin("ClkRead", "function", "VAR clock Clock", returns="num", code=call("_b_clkread", "clock"))
+builtin("ClkRead", "function", "VAR clock Clock, \\switch HighRes", returns="num",
+        code=call("_b_clkread", "clock", "highres"))
 builtin("CTime", "function", returns="string", code=call("_b_ctime"))
 builtin("CDate", "function", returns="string", code=call("_b_cdate"))
 
@@ -193,11 +194,14 @@ class SystemMixin:
             c.acc += self.now - c.start
             c.running = False
 
-    def _b_clkread(self, c: Clock):
+    def _b_clkread(self, c: Clock, highres=RT.ABSENT):
         # ClkRead resolution is 0.001 s (clock_resolution_s); the reading is truncated to it.
+        # \HighRes (ClkRead page as recalled: a finer resolution): the simulated clock's own,
+        # 1 microsecond.
         us = c.acc + (self.now - c.start if c.running else 0)
-        ticks = us // self.clock_res_us
-        return _u(_p(ticks * self.clock_res_us / 1e6))[0]
+        res = 1 if highres is not RT.ABSENT else self.clock_res_us
+        ticks = us // res
+        return _u(_p(ticks * res / 1e6))[0]
 
     def _b_ctime(self):
         t = self.start_dt + _dt.timedelta(microseconds=self.now)

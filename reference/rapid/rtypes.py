@@ -115,7 +115,8 @@ def is_record(t) -> bool:
 
 
 def is_flat_record(t) -> bool:
-    return is_record(t) and all(not is_record(ft) for _, ft in RECORDS[t])
+    # a component object (rawbytes) is copied, not shared: such a record is not flat
+    return is_record(t) and all(not is_record(ft) and ft not in OPAQUE for _, ft in RECORDS[t])
 
 
 def type_str(t) -> str:

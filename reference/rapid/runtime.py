@@ -151,13 +151,21 @@ def setagg(dst: list, src: list):
     for i, v in enumerate(src):
         if v.__class__ is list:
             setagg(dst[i], v)
+        elif v.__class__ in COPIED_OBJECTS:
+            dst[i] = v.copy()
         else:
             dst[i] = v
 
 
+# Classes of objects that a record may hold and that are copied with it (rawbytes: a record
+# component of that type is a value of its own in each copy, not shared); lib_socket adds RawBytes.
+COPIED_OBJECTS: set = set()
+
+
 def copy(v):
     if v.__class__ is list:
-        return [copy(x) if x.__class__ is list else x for x in v]
+        return [copy(x) if x.__class__ is list else (x.copy() if x.__class__ in COPIED_OBJECTS else x)
+                for x in v]
     return v
 
 

@@ -76,14 +76,16 @@ def test_names_are_unique_across_kinds():
 def test_an_abb_name_not_implemented_is_reported_by_name(body, name):
     src = f"MODULE M\n  VAR intnum ir;\n  VAR num count := 0;\n  PROC main()\n    {body}\n  ENDPROC\nENDMODULE\n"
     with pytest.raises(UnsupportedConstruct,
-                       match=rf"^m\.mod:5:\d+: unsupported: not supported by this interpreter: {name}$"):
+                       match=rf"^m\.mod:5:\d+: unsupported: not supported by this interpreter: {name}"
+                             r"( \(option [A-Za-z ]+\))?$"):
         load_program(src, "m.mod")
 
 
 def test_an_abb_type_not_implemented_is_reported_by_name():
     src = "MODULE M\n  VAR syncident sync1;\n  PROC main()\n  ENDPROC\nENDMODULE\n"
     with pytest.raises(UnsupportedConstruct,
-                       match=r"^m\.mod:2:17: unsupported: not supported by this interpreter: syncident$"):
+                       match=r"^m\.mod:2:17: unsupported: not supported by this interpreter:"
+                             r" syncident \(option Multitasking\)$"):
         load_program(src, "m.mod")
 
 
@@ -143,3 +145,25 @@ def test_public_construct_loads_or_is_refused_by_name(body, name):
         load_program(src, "m.mod")
     except UnsupportedConstruct as exc:
         assert name.lower() in str(exc).lower(), str(exc)
+
+
+# A RobotWare option's names (abb_names.OPTIONS): refused with the option named, never "unknown".
+@pytest.mark.parametrize("decl, body, name", [
+    ("VAR egm_minmax mm;", "", "egm_minmax (option Externally Guided Motion)"),
+    ("VAR egmident egm1;", "", "egmident (option Externally Guided Motion)"),
+    ("", "EGMGetId egm1;", "EGMGetId (option Externally Guided Motion)"),
+    ("PERS welddata wd1 := [1];", "", "welddata (option Arc)"),
+    ("", "ArcLStart p, v100, seam1, weld1, fine, tool0;", "ArcLStart (option Arc)"),
+    ("VAR be_device dev;", "", "be_device (option BullsEye)"),
+])
+def test_an_option_name_is_reported_with_its_option(decl, body, name):
+    src = f"MODULE M\n  {decl}\n  PROC main()\n    {body}\n  ENDPROC\nENDMODULE\n"
+    with pytest.raises(UnsupportedConstruct) as err:
+        load_program(src, "m.mod")
+    assert str(err.value).endswith(f"unsupported: not supported by this interpreter: {name}")
+
+
+def test_every_option_name_is_no_base_name_of_another_kind():
+    for key, (kind, _name, _option) in abb_names.OPTIONS.items():
+        found = abb_names.abb_name(key)
+        assert found is None or found[0] == kind, (key, kind, found)

@@ -83,7 +83,7 @@ ENDMODULE
     # the first error of each routine, in file order; the second error of main waits for the first's fix
     assert out.splitlines() == [
         f"{a}:3:5: semantic error: unknown procedure 'Frob'",
-        f"{a}:7:5: unsupported: not supported by this interpreter: WaitSyncTask",
+        f"{a}:7:5: unsupported: not supported by this interpreter: WaitSyncTask (option Multitasking)",
         f"{a}:10:12: semantic error: type mismatch: expected num, got string",
         f"{b}:3:5: unsupported: not supported by this interpreter: late binding (%...%)",
     ]
@@ -106,7 +106,7 @@ def test_json_lists_file_line_col_kind_message(tmp_path):
     rc, out, _ = cli("check", "--json", a)
     assert rc == 2
     assert json.loads(out) == [{"file": str(a), "line": 2, "col": 19, "kind": "unsupported",
-                                "message": "not supported by this interpreter: wztemporary"}]
+                                "message": "not supported by this interpreter: wztemporary (option World Zones)"}]
     ok = write(tmp_path, "ok.mod", "MODULE Ok\n  PROC main()\n  ENDPROC\nENDMODULE\n")
     assert cli("check", "--json", ok)[:2] == (0, "[]\n")
 
