@@ -17,6 +17,9 @@ when the program loads, 2 with one line per error, FILE:LINE:COL: KIND: MESSAGE,
 Which errors are found: every file's first syntax error; when every file parses, every module's
 first error in its declarations (data, routine headers); when those are clean, the first error of
 every routine. An error after the first one in the same routine is found once that one is fixed.
+RobotStudio's placeholders (<SMT>, <EXP>, <ARG>, <DDN>, ... of the RAPID grammar) load: each is
+noted on stderr, "FILE:LINE:COL: note: placeholder <SMT> (RobotStudio): not runnable", and a run
+that reaches one stops there.
 Signals come from the controller's I/O configuration, not from RAPID: with --signal the signals the
 program uses are checked against them (the first wrong one); without --signal a bare name that is
 no data (which the interpreter takes for a signal's value) is reported as an undeclared identifier.
@@ -46,8 +49,10 @@ def _raw():
     return argparse.RawDescriptionHelpFormatter
 
 
-def check_modules(texts: list, target: str = "irc5", signals: dict | None = None) -> list:
-    """The load errors (RapidSyntaxError and subclasses) of the modules [(text, file)] as one task."""
+def check_modules(texts: list, target: str = "irc5", signals: dict | None = None,
+                  notes: list | None = None) -> list:
+    """The load errors (RapidSyntaxError and subclasses) of the modules [(text, file)] as one task;
+    ``notes`` (a list) gets one line per RobotStudio placeholder (loads, but stops a run there)."""
     from fswgen.reference.rapid import RapidSyntaxError, check_source_size, parse_module
     from fswgen.reference.rapid.compiler import compile_modules
 
@@ -65,6 +70,9 @@ def check_modules(texts: list, target: str = "irc5", signals: dict | None = None
             continue
         mod.filename = name
         mods.append((mod, name))
+        if notes is not None:
+            notes.extend(f"{name}:{line}:{col}: note: placeholder {text} (RobotStudio): not runnable"
+                         for line, col, text in mod.placeholders)
     if errors:   # a module that does not parse would leave its names undeclared for the others
         return _in_order(errors, texts)
     try:
@@ -116,7 +124,10 @@ def cmd_check(args) -> int:
         signals = _signals(args.signal)[0] if args.signal else None
     except RunInputError as exc:
         raise CheckInputError(str(exc)) from None
-    errors = check_modules(texts, args.target, signals)
+    notes: list = []
+    errors = check_modules(texts, args.target, signals, notes)
+    for note in notes:
+        print(note, file=sys.stderr)
     if args.json:
         print(json.dumps([{"file": e.filename, "line": e.line, "col": e.col, "kind": e.kind,
                            "message": " ".join(str(e.message).split())} for e in errors], indent=2))

@@ -166,6 +166,20 @@ class Exit(Stmt):
 
 
 @dataclass
+class Placeholder(Stmt):
+    """RobotStudio's placeholder statement (<SMT>): stops the run where it is reached."""
+    text: str
+
+
+@dataclass
+class PlaceholderExpr(Expr):
+    """A placeholder where an expression, data, an identifier, an argument or a dimension goes
+    (<EXP>, <VAR>, <ID>, <ARG>, <DIM>): stops the run where it is evaluated."""
+    text: str
+    paren: bool = False
+
+
+@dataclass
 class Goto(Stmt):
     label: str
 

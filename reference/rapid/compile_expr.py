@@ -46,6 +46,8 @@ class ExpressionCompiler:
         return fi, RECORDS[rtype][fi][1]
 
     def lvalue(self, ctx, e, for_ref=False) -> LV:
+        if isinstance(e, A.PlaceholderExpr):
+            self.unsupported(e, f"placeholder {e.text} (RobotStudio) where a variable goes: not runnable")
         if isinstance(e, A.Name):
             s = ctx.lookup(e.key)
             if s is None:
@@ -133,6 +135,9 @@ class ExpressionCompiler:
             self.err(e, f"unknown function '{e.name}'")
         if sig.kind != "FUNC":
             self.err(e, f"'{e.name}' is a {sig.kind.lower()}, not a function")
+        ph = next((a.value for a in e.args if isinstance(a.value, A.PlaceholderExpr)), None)
+        if ph is not None:   # an argument still to be written: the call stops the run there
+            return CE(f"_placeholder({ph.text!r})", sig.rettype)
         bound = self.bind(sig, e.args, e)
         if sig.builtin is not None:
             self._check_target(sig, e)
@@ -201,6 +206,8 @@ class ExpressionCompiler:
             return CE(repr(e.value), "bool", e.value, True)
         if isinstance(e, A.Name):
             return self.name(ctx, e, want)
+        if isinstance(e, A.PlaceholderExpr):   # stops the run where evaluated: of the type wanted
+            return CE(f"_placeholder({e.text!r})", want if want not in (None, "any") else "num")
         if isinstance(e, A.Field):
             b = self.expr(ctx, e.base)
             fi, ft = self.component(e, b.type)

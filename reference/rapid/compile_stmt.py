@@ -171,6 +171,8 @@ class StatementCompiler:
             em.emit(ind, "return 2", s.line)
         elif isinstance(s, A.Exit):
             em.emit(ind, "_b_exit()", s.line)
+        elif isinstance(s, A.Placeholder):
+            em.emit(ind, f"_placeholder({s.text!r})", s.line)
         elif isinstance(s, A.Goto):
             self.goto(ctx, s, em, ind)
         elif isinstance(s, A.Connect):
@@ -188,6 +190,8 @@ class StatementCompiler:
             self.unsupported(s, f"statement {type(s).__name__}")
 
     def assign(self, ctx, target, value, node) -> list:
+        if isinstance(target, A.PlaceholderExpr):   # <VAR> := ...: the statement stops the run
+            return [f"_placeholder({target.text!r})"]
         lv = self.lvalue(ctx, target)
         ce = self.coerce(ctx, value, lv.type)
         ctx.globals_assigned |= set(lv.globals_)
@@ -439,6 +443,9 @@ class StatementCompiler:
         if sig.kind != "PROC":
             what = "function" if sig.kind == "FUNC" else "trap"
             self.err(s, f"'{s.name}' is a {what}, not a procedure")
+        ph = _placeholder_arg(s.args)
+        if ph is not None:   # an argument still to be written: the call stops the run there
+            return [f"_placeholder({ph.text!r})"]
         bound = self.bind(sig, s.args, s)
         if sig.builtin is not None:
             self._check_target(sig, s)
@@ -448,3 +455,11 @@ class StatementCompiler:
     def _check_target(self, sig, node):
         if sig.irc5_only and self.target == "s4c":
             self.unsupported(node, f"{sig.name} is not available on target s4c")
+
+
+def _placeholder_arg(args):
+    """The first argument that is one of RobotStudio's placeholders (<ARG>, <EXP>...), or None."""
+    for a in args:
+        if isinstance(a.value, A.PlaceholderExpr):
+            return a.value
+    return None

@@ -74,7 +74,8 @@ def _tok_text(name: str) -> str:
 
 
 def _expected(exp) -> str:
-    names = sorted({_tok_text(e) for e in exp})
+    # RobotStudio's placeholders are accepted where they stand but never what a message suggests
+    names = sorted({_tok_text(e) for e in exp if not e.startswith("PH_")})
     if len(names) > 8:
         names = names[:8] + ["..."]
     return ", ".join(names)
@@ -189,6 +190,13 @@ def _ends_with_not(e) -> bool:
             return False
 
 
+_MARKER = ("placeholder",)   # a declaration or parameter placeholder: nothing to declare
+
+
+def _is_marker(c) -> bool:
+    return isinstance(c, tuple) and c == _MARKER
+
+
 @v_args(meta=True)
 class _Builder(Transformer):
     def __init__(self, filename: str, strict: bool):
@@ -196,6 +204,7 @@ class _Builder(Transformer):
         self.fn = filename
         self.strict = strict
         self._alt = 0
+        self.placeholders: list = []   # (line, col, text) of every placeholder, in order
 
     def _err(self, cls, line, col, msg):
         raise cls(self.fn, line, col, msg)
@@ -218,6 +227,7 @@ class _Builder(Transformer):
                 routines.append(c)
         mod = A.Module(meta.line, meta.column, str(name), attrs, decls, routines)
         mod.records = [c for c in ch[1:] if isinstance(c, A.RecordDecl)]
+        mod.placeholders = sorted(self.placeholders)
         return mod
 
     def module_attrs(self, meta, ch):
@@ -303,10 +313,13 @@ class _Builder(Transformer):
     def params(self, meta, ch):
         out = []
         for c in ch:
+            if _is_marker(c):
+                continue
             out.extend(c if isinstance(c, list) else [c])
         return ("params", out)
 
     def routine_body(self, meta, ch):
+        ch = [c for c in ch if not _is_marker(c)]
         decls = [c for c in ch if isinstance(c, A.DataDecl)]
         stmts = [c for c in ch if not isinstance(c, A.DataDecl)]
         return ("body", decls, stmts)
@@ -414,7 +427,7 @@ class _Builder(Transformer):
         branches = [(ch[0], ch[1])]
         orelse = None
         for c in ch[2:]:
-            if c[0] == "elseif":
+            if c[0] in ("elseif", "eit"):
                 branches.append((c[1], c[2]))
             else:
                 orelse = c[1]
@@ -443,6 +456,8 @@ class _Builder(Transformer):
         for c in ch[1:]:
             if c[0] == "case":
                 cases.append((c[1], c[2], c[3], c[4]))
+            elif c[0] == "cse":   # a CASE still to be written: its value stops the run when tested
+                cases.append(([c[1]], [], c[1].line, c[1].col))
             else:
                 default = c[1]
         return A.Test(meta.line, meta.column, ch[0], cases, default)
@@ -452,6 +467,35 @@ class _Builder(Transformer):
 
     def default_clause(self, meta, ch):
         return ("default", ch[0])
+
+    # ------------------------------------------------------------ placeholders
+    def _placeholder(self, tok):
+        self.placeholders.append((tok.line, tok.column, str(tok)))
+        return tok
+
+    def placeholder_stmt(self, meta, ch):
+        t = self._placeholder(ch[0])
+        return A.Placeholder(t.line, t.column, str(t))
+
+    def placeholder_expr(self, meta, ch):
+        t = self._placeholder(ch[0])
+        return A.PlaceholderExpr(t.line, t.column, str(t))
+
+    def placeholder_eit(self, meta, ch):
+        t = self._placeholder(ch[0])
+        return ("eit", A.PlaceholderExpr(t.line, t.column, str(t)), [])
+
+    def placeholder_cse(self, meta, ch):
+        t = self._placeholder(ch[0])
+        return ("cse", A.PlaceholderExpr(t.line, t.column, str(t)))
+
+    def placeholder_decl(self, meta, ch):
+        self._placeholder(ch[0])
+        return _MARKER
+
+    def placeholder_param(self, meta, ch):
+        self._placeholder(ch[0])
+        return _MARKER
 
     # ------------------------------------------------------------ arguments
     def call_args(self, meta, ch):

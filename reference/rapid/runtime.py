@@ -15,7 +15,7 @@ import re
 import struct
 from decimal import ROUND_DOWN, ROUND_HALF_UP, Context, Decimal
 
-from .errors import ERRNUM, RapidRunError, run_error, sys_error
+from .errors import ERRNUM, FatalError, RapidRunError, run_error, sys_error
 
 _F = struct.Struct("<f")
 _p = _F.pack
@@ -167,6 +167,11 @@ def copy(v):
         return [copy(x) if x.__class__ is list else (x.copy() if x.__class__ in COPIED_OBJECTS else x)
                 for x in v]
     return v
+
+
+def placeholder(text: str):
+    """RobotStudio's placeholder reached by the run: the program is not finished there."""
+    raise FatalError("ERR_PLACEHOLDER", f"placeholder {text} (RobotStudio): not runnable")
 
 
 def forvals(a, b, s=None):
@@ -555,7 +560,7 @@ class GotoJump(Exception):
 BASE_NS = {
     "_p": _p, "_u": _u, "_ix": ix, "_oob": oob, "_cat": cat, "_strchk": strchk,
     "_idiv": idiv, "_imod": imod, "_idivd": idivd, "_imodd": imodd, "_setagg": setagg,
-    "_copy": copy, "_forvals": forvals, "_ABSENT": ABSENT, "_SKIP": SKIP, "_pres": pres,
+    "_copy": copy, "_placeholder": placeholder, "_forvals": forvals, "_ABSENT": ABSENT, "_SKIP": SKIP, "_pres": pres,
     "_CATCH": CATCH, "_conv": conv, "_rerr": rerr, "_fncnoret": fncnoret, "_retry": retry,
     "_RapidRunError": RapidRunError, "_intval": intval, "_syserr": sys_error, "_GOTO": GotoJump,
     "_b_abs": b_abs, "_b_sqrt": b_sqrt, "_b_exp": b_exp, "_b_pow": b_pow, "_b_sin": b_sin,

@@ -225,3 +225,18 @@ def test_help_names_the_json_keys():
     text = " ".join(buf.getvalue().split())
     for key in ("file, line, col", "kind", "message", "first error of every routine"):
         assert key in text
+
+
+def test_robotstudio_placeholders_load_with_a_note_each(tmp_path):
+    """The RAPID kernel manual's placeholders (what RobotStudio leaves in unfinished code, found in
+    controller backups) are no syntax error: check notes each on stderr and exits 0."""
+    a = write(tmp_path, "a.mod", "MODULE A\n  <DDN>\n  PROC main()\n    <SMT>\n    TPWrite \"x\" \\Num:=<EXP>;\n"
+                                 "  ENDPROC\nENDMODULE\n")
+    rc, out, err = cli("check", a)
+    assert (rc, out) == (0, "")
+    assert err.splitlines() == [
+        f"{a}:2:3: note: placeholder <DDN> (RobotStudio): not runnable",
+        f"{a}:4:5: note: placeholder <SMT> (RobotStudio): not runnable",
+        f"{a}:5:23: note: placeholder <EXP> (RobotStudio): not runnable",
+        "fswgen: check: 1 module(s) load as one program (target irc5)",
+    ]
