@@ -176,6 +176,7 @@ def cmd_run(args) -> int:
         return 1
     traps = ", ".join(f"{n} {c}" for n, c in result.traps_run.items()) or "no traps"
     ended = {"max_time": "stopped by the time limit", "stop": "stopped by Stop", "exit": "ended by EXIT",
+             "exitcycle": "ended its cycle by ExitCycle",
              "outside": "stopped from outside (--stop-at)"}
     how = ended.get(result.stop_reason, f"{args.entry} returned")
     print(f"fswgen: {path}: {how} at t = {result.end_time_s:.3f} s ({result.stop_reason}); {traps};"

@@ -93,7 +93,7 @@ class RunResult:
     traps_run: dict
     overruns: int
     files: dict                      # file name -> text written during the run
-    stop_reason: str = "end"         # end | stop | exit | max_time | outside
+    stop_reason: str = "end"         # end | stop | exit | exitcycle | max_time | outside
     statements: int = 0              # statements counted by the cost model
     max_trap_duration_s: dict = field(default_factory=dict)   # trap -> max modelled duration
     overrun_times_s: list = field(default_factory=list)
@@ -443,7 +443,7 @@ class VirtualController(LibraryMixin):
 
     def _b_undo(self, handler, stop: StopProgram):
         """Run one routine's UNDO handler while a stop from outside (or EXIT) unwinds it."""
-        if stop.reason == "outside" or (stop.reason == "exit" and self.undo_on_exit):
+        if stop.reason in ("outside", "exitcycle") or (stop.reason == "exit" and self.undo_on_exit):
             if not self.undoing:
                 # the program is stopped: no interrupt is delivered any more
                 self.undoing = True
@@ -521,6 +521,9 @@ class VirtualController(LibraryMixin):
 
     def _b_exit(self):
         raise StopProgram("exit")
+
+    def _b_exitcycle(self):
+        raise StopProgram("exitcycle")
 
     def _clock_moved(self, ns):
         """The busy-loop guard starts again; the loops check the wall clock on the way."""

@@ -96,6 +96,11 @@ builtin("IEnable", "instruction", code=call("_b_ienable"))
 builtin("WaitTime", "instruction", "\\switch InPos, num Time", code=call("_b_waittime", "time"),
         errors=("ERR_ARGVALERR",))
 builtin("Stop", "instruction", "\\switch NoRegain", code=call("_b_stop"))
+# ExitCycle (ABB: breaks the current cycle and moves the program pointer to the first instruction
+# of main, the next cycle): a run here is one cycle, so the run ends as a completed cycle
+# (stop_reason "exitcycle"); the routines left run their UNDO handlers (the program pointer moves
+# out of them, UNDO page). DESIGN.md, "RAPID written elsewhere".
+builtin("ExitCycle", "instruction", code=call("_b_exitcycle"))
 builtin("clock", "type", value=Clock)
 for _name in ("ClkReset", "ClkStart", "ClkStop"):
     builtin(_name, "instruction", "VAR clock Clock", code=call(f"_b_{_name.lower()}", "clock"))

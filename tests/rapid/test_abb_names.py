@@ -71,7 +71,7 @@ def test_names_are_unique_across_kinds():
     ("EOffsSet eax_a;", "EOffsSet"),
     ("TPWrite \"\" \\Num:=RobOS();", "RobOS"),
     ("MoveL Offs(CRobT(), 0, 0, 1), vrot10, fine, tool0;", "vrot10"),
-    ("ExitCycle;", "ExitCycle"),
+    ("SoftAct 3, 20;", "SoftAct"),
 ])
 def test_an_abb_name_not_implemented_is_reported_by_name(body, name):
     src = f"MODULE M\n  VAR intnum ir;\n  VAR num count := 0;\n  PROC main()\n    {body}\n  ENDPROC\nENDMODULE\n"

@@ -346,3 +346,25 @@ def test_case_insensitive(rapid):
           endif
         endproc""")
     assert vc.data("COUNTER") == 2.0
+
+
+def test_exitcycle_ends_the_run_as_a_completed_cycle_with_its_own_reason(rapid):
+    """ExitCycle starts the next cycle on a controller; a run here is one cycle: it ends there,
+    stop_reason "exitcycle", the data as the cycle left them, the UNDO of the routine left run."""
+    vc, res = rapid("""
+        VAR num n := 0;
+        PROC Inner()
+          n := 5;
+          ExitCycle;
+          n := 6;
+        UNDO
+          TPWrite "undo";
+        ENDPROC
+        PROC main()
+          Inner;
+          n := 7;
+        ENDPROC
+    """, undo_on_exit=False)
+    assert res.stop_reason == "exitcycle"
+    assert res.tp_lines == ["undo"] and res.undo_handlers_run == ["Inner"]
+    assert vc.data("n") == 5
