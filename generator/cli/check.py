@@ -20,9 +20,12 @@ every routine. An error after the first one in the same routine is found once th
 RobotStudio's placeholders (<SMT>, <EXP>, <ARG>, <DDN>, ... of the RAPID grammar) load: each is
 noted on stderr, "FILE:LINE:COL: note: placeholder <SMT> (RobotStudio): not runnable", and a run
 that reaches one stops there.
-Signals come from the controller's I/O configuration, not from RAPID: with --signal the signals the
-program uses are checked against them (the first wrong one); without --signal a bare name that is
-no data (which the interpreter takes for a signal's value) is reported as an undeclared identifier.
+Signals come from the controller's I/O configuration, not from RAPID: with --signal or --signals the
+signals the program uses are checked against them (the first wrong one). Without them a bare name
+that is no data, where a signal's value (a num) could stand, is reported as "undeclared identifier
+'NAME' (a signal? declare it with --signal or --signals)"; where no num fits (compared with a bool,
+indexed, a component taken, passed for a string) as "undeclared identifier 'NAME'", never as the
+type error that reading it as a num would give.
 
 --json prints a JSON list (empty when clean) of objects with the keys file, line, col (1-based),
 kind and message (the text after "KIND: ")."""
@@ -39,6 +42,8 @@ def register(sub) -> None:
     c.add_argument("--target", choices=("irc5", "s4c"), default="irc5", help="controller generation (default irc5)")
     c.add_argument("--signal", action="append", default=[], metavar="NAME=KIND",
                    help="a signal of the I/O configuration, KIND ai, ao, di or do (repeatable): check signal names")
+    c.add_argument("--signals", metavar="EIO_CFG",
+                   help="the signals of an ABB I/O configuration file (EIO.cfg, section EIO_SIGNAL)")
     c.add_argument("--json", action="store_true", help="a JSON list of {file, line, col, kind, message}")
     c.set_defaults(func=cmd_check)
 
@@ -88,7 +93,7 @@ def check_modules(texts: list, target: str = "irc5", signals: dict | None = None
         from fswgen.reference.rapid import RapidSemanticError
 
         errors.extend(RapidSemanticError(fname, line, col, f"undeclared identifier '{spelled}' (a signal?"
-                                                           f" name the I/O configuration's signals with --signal)")
+                                                           f" declare it with --signal or --signals)")
                       for key, kind, line, col, spelled, fname in prog.signal_refs if kind == "signal")
     return _in_order(errors, texts)
 
@@ -121,7 +126,7 @@ def cmd_check(args) -> int:
 
     try:
         texts = read_modules(args.module)
-        signals = _signals(args.signal)[0] if args.signal else None
+        signals = _signals(args.signal, args.signals)[0] if args.signal or args.signals else None
     except RunInputError as exc:
         raise CheckInputError(str(exc)) from None
     notes: list = []

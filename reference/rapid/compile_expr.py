@@ -187,6 +187,34 @@ class ExpressionCompiler:
         return CE(code, want)
 
     def expr(self, ctx, e, want=None) -> CE:
+        try:
+            return self._expr(ctx, e, want)
+        except RapidSemanticError as exc:
+            # A bare name that is no data is taken for a signal's value (a num). When that value
+            # does not fit where the name stands (compared with a bool, indexed, a component
+            # taken), the name is data the program does not declare: say so, not the type error
+            # that follows from reading it as a num.
+            unknown = self._unknown_operand(ctx, e)
+            if unknown is None or "undeclared identifier" in str(exc.message):
+                raise
+            self.err(unknown, f"undeclared identifier '{unknown.name}'")
+
+    def _unknown_operand(self, ctx, e):
+        """The operand of e (a direct one) that is a bare name of no data and no routine, or None."""
+        if isinstance(e, A.Binary):
+            operands = (e.left, e.right)
+        elif isinstance(e, (A.Field, A.Index)):
+            operands = (e.base,)
+        elif isinstance(e, A.Unary):
+            operands = (e.operand,)
+        else:
+            return None
+        for o in operands:
+            if isinstance(o, A.Name) and ctx.lookup(o.key) is None and self.lookup_routine(o.key) is None:
+                return o
+        return None
+
+    def _expr(self, ctx, e, want=None) -> CE:
         if isinstance(e, A.NumLit):
             v = float(e.text)
             if want == "dnum":

@@ -49,7 +49,8 @@ def test_clean_program_of_several_modules_and_a_system_module(tmp_path):
     # a bare name that is no data is taken for a signal's value; without --signal check reports it
     d = write(tmp_path, "d.mod", "MODULE D\n  PROC main()\n    IF doorr = 1 TPWrite \"open\";\n  ENDPROC\nENDMODULE\n")
     rc, out, _ = cli("check", d)
-    assert rc == 2 and out.startswith(f"{d}:3:8: semantic error: undeclared identifier 'doorr' (a signal?")
+    assert rc == 2 and out == (f"{d}:3:8: semantic error: undeclared identifier 'doorr' (a signal? declare it with"
+                               f" --signal or --signals)\n")
     assert cli("check", d, "--signal", "doorr=di")[0] == 0
 
 
@@ -240,3 +241,26 @@ def test_robotstudio_placeholders_load_with_a_note_each(tmp_path):
         f"{a}:5:23: note: placeholder <EXP> (RobotStudio): not runnable",
         "fswgen: check: 1 module(s) load as one program (target irc5)",
     ]
+
+
+@pytest.mark.parametrize("body, col, name", [
+    ("IF foo = TRUE TPWrite \"x\";", 8, "foo"),          # a signal's value is a num, not a bool
+    ("b := bar{1} = 2;", 10, "bar"),                    # a signal is no array
+    ("b := rec.x = 2;", 10, "rec"),                     # nor a record
+    ("s := \"a\" + word;", 16, "word"),                 # nor a string
+    ("b := NOT flag;", 14, "flag"),                     # nor a bool
+])
+def test_an_undeclared_name_is_undeclared_never_a_type_error_downstream(tmp_path, body, col, name):
+    a = write(tmp_path, "a.mod", f"MODULE A\n  VAR bool b;\n  VAR string s;\n  PROC main()\n    {body}\n"
+                                 "  ENDPROC\nENDMODULE\n")
+    rc, out, _ = cli("check", a)
+    assert (rc, out) == (2, f"{a}:5:{col}: semantic error: undeclared identifier '{name}'\n")
+
+
+def test_signals_of_an_eio_file_are_checked_as_the_run_declares_them(tmp_path):
+    eio = write(tmp_path, "EIO.cfg", 'EIO_SIGNAL:\n  -Name "doorr" -SignalType "DI"\n')
+    d = write(tmp_path, "d.mod", "MODULE D\n  PROC main()\n    IF doorr = 1 TPWrite \"open\";\n  ENDPROC\nENDMODULE\n")
+    assert cli("check", d, "--signals", eio)[:2] == (0, "")
+    other = write(tmp_path, "other.cfg", 'EIO_SIGNAL:\n  -Name "door" -SignalType "DI"\n')
+    rc, out, _ = cli("check", d, "--signals", other)
+    assert rc == 2 and "undeclared identifier 'doorr'" in out
