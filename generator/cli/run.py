@@ -105,6 +105,8 @@ def cmd_run(args) -> int:
         raise RunInputError("--input: with --job the job's simulated plant gives the inputs")
     inputs = _inputs(args.input, signals)
     program = load_modules(paths, target)
+    if args.trace and job is None:   # the samples come from the job's simulated plant: nothing to write
+        raise RunInputError(f"--trace {args.trace}: needs --job (the trace holds the simulated plant's samples)")
     settings = {}
     if args.stop_at is not None:
         if not args.stop_at >= 0:

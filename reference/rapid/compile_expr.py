@@ -8,7 +8,7 @@ from . import ast as A
 from . import lib_pose
 from . import runtime as RT
 from .calls import signal_arg as _signal_arg
-from .errors import RapidSemanticError
+from .errors import RapidSemanticError, cut
 from .rtypes import FIELD_INDEX, OPAQUE, RECORDS, SIGNALS, ArrT, is_num, is_record
 from .symbols import CE, LV
 from .symbols import rnd as _rnd
@@ -218,13 +218,15 @@ class ExpressionCompiler:
         if isinstance(e, A.NumLit):
             v = float(e.text)
             if want == "dnum":
+                if v in (float("inf"), float("-inf")):
+                    self.err(e, f"number {cut(e.text)} is out of the dnum range")
                 return CE(repr(v), "dnum", v, True)
             try:
                 v32 = RT.f32(v)
             except OverflowError:  # struct packs up to FLT_MAX and a little beyond, then refuses
                 v32 = float("inf")
             if v32 in (float("inf"), float("-inf")):
-                self.err(e, f"number {e.text} is out of the num range")
+                self.err(e, f"number {cut(e.text)} is out of the num range")
             return CE(repr(v32), "num", v32, True)
         if isinstance(e, A.StrLit):
             if len(e.value) > RT.STRMAX:
@@ -410,7 +412,10 @@ class ExpressionCompiler:
             rt = "dnum" if "dnum" in (ta, tb) else "num"
             if op in ("+", "-", "*", "/"):
                 code = f"{a.code} {op} {b.code}"
-                r = CE(_rnd(code) if rt == "num" and not _exact_op(op, a, b) else f"({code})", rt)
+                if rt == "dnum":   # a float64 result beyond its range is ERR_NUMOVERFLOW, never inf
+                    r = CE(f"_dchk({code})", rt)
+                else:
+                    r = CE(_rnd(code) if not _exact_op(op, a, b) else f"({code})", rt)
             elif op == "DIV":
                 r = CE(f"_idiv{'d' if rt == 'dnum' else ''}({a.code}, {b.code})", rt)
             elif op == "MOD":

@@ -218,7 +218,8 @@ class StatementCompiler:
         return t
 
     def if_stmt(self, ctx, branches, orelse, em, ind, line):
-        if not ctx.has_handler or ctx.in_handler:
+        plain = not ctx.has_handler or ctx.in_handler
+        if plain and len(branches) <= _ELIF_MAX:
             for i, (c, body) in enumerate(branches):
                 ce = self.coerce(ctx, c, "bool")
                 em.emit(ind, f"{'if' if i == 0 else 'elif'} {ce.code}:", c.line)
@@ -227,7 +228,7 @@ class StatementCompiler:
                 em.emit(ind, "else:", line)
                 self.block(ctx, orelse, em, ind + 1)
             return
-        if len(branches) == 1:
+        if len(branches) == 1 and not plain:
             (c, body), = branches
             t = self.cond_value(ctx, c, em, ind, c.line)
             em.emit(ind, f"if {t} is _SKIP:", c.line)
@@ -239,8 +240,10 @@ class StatementCompiler:
                 self.block(ctx, orelse, em, ind + 1)
             return
         # ELSEIF chain: the conditions pick a branch number first (0: none yet, -1: a condition
-        # skipped by TRYNEXT ends the IF), then one flat if/elif runs it. Nesting each ELSEIF in
-        # the previous one's else: would make the Python indentation grow with the chain length.
+        # skipped by TRYNEXT ends the IF), then flat ifs run it. Nesting each ELSEIF in the
+        # previous one's else: would make the Python indentation grow with the chain length, and
+        # Python's own elif is nested in its syntax tree (a chain of thousands cannot compile):
+        # every if here is a statement of its own at one level.
         sel = ctx.new_tmp("_sel")
         em.emit(ind, f"{sel} = 0", line)
         for i, (c, _) in enumerate(branches):
@@ -248,16 +251,19 @@ class StatementCompiler:
             if i:
                 em.emit(ind, f"if {sel} == 0:", c.line)
                 cind = ind + 1
-            t = self.cond_value(ctx, c, em, cind, c.line)
-            em.emit(cind, f"if {t} is _SKIP:", c.line)
-            em.emit(cind + 1, f"{sel} = -1", c.line)
-            em.emit(cind, f"elif {t}:", c.line)
+            if plain:
+                em.emit(cind, f"if {self.coerce(ctx, c, 'bool').code}:", c.line)
+            else:
+                t = self.cond_value(ctx, c, em, cind, c.line)
+                em.emit(cind, f"if {t} is _SKIP:", c.line)
+                em.emit(cind + 1, f"{sel} = -1", c.line)
+                em.emit(cind, f"elif {t}:", c.line)
             em.emit(cind + 1, f"{sel} = {i + 1}", c.line)
         for i, (c, body) in enumerate(branches):
-            em.emit(ind, f"{'if' if i == 0 else 'elif'} {sel} == {i + 1}:", c.line)
+            em.emit(ind, f"if {sel} == {i + 1}:", c.line)
             self.block(ctx, body, em, ind + 1)
         if orelse is not None:
-            em.emit(ind, f"elif {sel} == 0:", line)
+            em.emit(ind, f"if {sel} == 0:", line)
             self.block(ctx, orelse, em, ind + 1)
 
     def while_stmt(self, ctx, s: A.While, em, ind):
@@ -455,6 +461,11 @@ class StatementCompiler:
     def _check_target(self, sig, node):
         if sig.irc5_only and self.target == "s4c":
             self.unsupported(node, f"{sig.name} is not available on target s4c")
+
+
+# An IF of up to this many branches (IF and ELSEIFs) compiles to Python's if/elif; a longer
+# chain to flat ifs on a branch number (if_stmt), as Python's elif nests in its syntax tree.
+_ELIF_MAX = 50
 
 
 def _placeholder_arg(args):

@@ -274,8 +274,8 @@ class VirtualController(LibraryMixin):
         except RT.CATCH as e:
             e = RT.conv(e)
             raise self._stopped_by(RapidRuntimeError(*self._where(e), errname(e.errno), e.message or "error")) from None
-        except RecursionError:
-            raise self._stopped_by(RapidRuntimeError(prog.filename, 0, "ERR_STACKOVERFLOW",
+        except RecursionError as e:   # located at the innermost RAPID call, the one that overflowed
+            raise self._stopped_by(RapidRuntimeError(*self._where(e), "ERR_STACKOVERFLOW",
                                                      "routine calls nested too deeply")) from None
         left = self._left_behind()
         self._library_close()

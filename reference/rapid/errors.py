@@ -50,6 +50,16 @@ def _one_line(s: str) -> str:
     return " ".join(str(s).split())
 
 
+MAX_ECHO = 40   # characters of the program's own text (a literal) a message repeats
+
+
+def cut(text: str, limit: int = MAX_ECHO) -> str:
+    """The program's text as a message quotes it: at most ``limit`` characters, then how long it is
+    (a 100,000-digit literal is not echoed in full)."""
+    text = str(text)
+    return text if len(text) <= limit else f"{text[:limit]}... ({len(text)} characters)"
+
+
 # Error numbers. The names are ABB's (RAPID errnum constants); the numeric values are this
 # interpreter's own (unverified against ABB): programs compare ERRNO with the names, never with
 # literal numbers, so only distinctness matters. ERR_BUSYLOOP is interpreter-specific.

@@ -130,7 +130,7 @@ def parse_module(text: str, filename: str = "<rapid>", strict_precedence: bool =
 # Bounds (DESIGN.md, Bounds): the compiled Python must stay within CPython's static limits
 # (20 nested blocks, 100 indentation levels, 200 nested brackets) and the recursion limit.
 MAX_STATEMENT_NESTING = 16   # IF / WHILE / FOR / TEST inside each other
-MAX_EXPRESSION_NESTING = 32  # operators, parentheses, calls, indexes, components, aggregates
+MAX_EXPRESSION_NESTING = 64  # operators, parentheses, calls, indexes, components, aggregates
 # RAPID identifiers have at most 32 characters (RAPID kernel manual, "Identifiers").
 MAX_IDENTIFIER = 32
 _COMPOUND = frozenset({"if_stmt", "compact_if", "while_stmt", "for_stmt", "test_stmt"})

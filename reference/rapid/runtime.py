@@ -515,6 +515,15 @@ def rerr(n):
     return RapidRunError(float(n), "raised by RAISE")
 
 
+
+def dchk(x: float) -> float:
+    """A dnum operator's result: beyond the float64 range (inf) is ERR_NUMOVERFLOW, as for num."""
+    if x - x != 0.0:   # inf or nan (an operand already out of range cannot be one: it raised)
+        raise run_error("ERR_NUMOVERFLOW", "the result is out of the dnum range"
+                                           " (its magnitude is at most 1.79769E+308)")
+    return x
+
+
 def conv(e: BaseException) -> RapidRunError:
     """Python arithmetic exceptions of the generated code -> RAPID errors (same traceback)."""
     if e.__class__ is RapidRunError:
@@ -522,7 +531,11 @@ def conv(e: BaseException) -> RapidRunError:
     if isinstance(e, ZeroDivisionError):
         ne = RapidRunError(ERRNUM["ERR_DIVZERO"], "division by zero")
     elif isinstance(e, OverflowError):
-        ne = RapidRunError(ERRNUM["ERR_NUMOVERFLOW"], str(e))
+        # Python's wording ("float too large to pack with f format") names its own internals:
+        # the float32 rounding of a num result beyond the num range, or an integer conversion
+        ne = RapidRunError(ERRNUM["ERR_NUMOVERFLOW"], "the result is out of the num range (its magnitude is"
+                                                      " at most 3.40282E+38)" if "pack" in str(e)
+                           else "the value is out of range (an overflow)")
     else:
         ne = RapidRunError(ERRNUM["ERR_ARGVALERR"], str(e))
     ne.__traceback__ = e.__traceback__
@@ -560,7 +573,8 @@ class GotoJump(Exception):
 BASE_NS = {
     "_p": _p, "_u": _u, "_ix": ix, "_oob": oob, "_cat": cat, "_strchk": strchk,
     "_idiv": idiv, "_imod": imod, "_idivd": idivd, "_imodd": imodd, "_setagg": setagg,
-    "_copy": copy, "_placeholder": placeholder, "_forvals": forvals, "_ABSENT": ABSENT, "_SKIP": SKIP, "_pres": pres,
+    "_copy": copy, "_dchk": dchk, "_placeholder": placeholder, "_forvals": forvals, "_ABSENT": ABSENT,
+    "_SKIP": SKIP, "_pres": pres,
     "_CATCH": CATCH, "_conv": conv, "_rerr": rerr, "_fncnoret": fncnoret, "_retry": retry,
     "_RapidRunError": RapidRunError, "_intval": intval, "_syserr": sys_error, "_GOTO": GotoJump,
     "_b_abs": b_abs, "_b_sqrt": b_sqrt, "_b_exp": b_exp, "_b_pow": b_pow, "_b_sin": b_sin,

@@ -433,8 +433,16 @@ RAPID_CASES = [
 @pytest.mark.parametrize("data,needles", [c[1:] for c in RAPID_CASES], ids=[c[0] for c in RAPID_CASES])
 def test_bad_rapid_run_refused(data, needles, tmp_path):
     (tmp_path / "bad.mod").write_bytes(data)
-    refused(cli("run", "bad.mod", "--files", "files", "--trace", "t.csv", cwd=tmp_path), "fswgen: ", *needles)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.mod"]  # no files/ folder, no trace
+    refused(cli("run", "bad.mod", "--files", "files", cwd=tmp_path), "fswgen: ", *needles)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.mod"]  # no files/ folder
+
+
+def test_run_trace_without_a_job_is_refused_before_the_run(tmp_path):
+    """The trace holds the simulated plant's samples: without --job there are none, so --trace
+    cannot write what it promises (it used to exit 0 and write nothing)."""
+    (tmp_path / "ok.mod").write_text(MAIN_OK)
+    refused(cli("run", "ok.mod", "--trace", "t.csv", cwd=tmp_path), "--trace t.csv: needs --job")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ok.mod"]
 
 
 @pytest.mark.parametrize("data,needles", [c[1:] for c in RAPID_CASES[:4]], ids=[c[0] for c in RAPID_CASES[:4]])

@@ -273,12 +273,12 @@ def nest(open_: str, close: str, depth: int, inner: str = "x := x + 1;") -> str:
     ("x := " + " + ".join(["x"] * 500) + ";", 5),
     ("x := " + "(" * 300 + "x" + ")" * 300 + ";", 5),
     ("x := " + "-" * 100 + "x;", 5),
-    ("x := " + "Abs(" * 40 + "x" + ")" * 40 + ";", 5),
+    ("x := " + "Abs(" * 80 + "x" + ")" * 80 + ";", 5),
     (nest("IF b THEN", "ENDIF", 99), 5 + MAX_STATEMENT_NESTING),
     (nest("WHILE x < 0 DO", "ENDWHILE", 40), 5 + MAX_STATEMENT_NESTING),
     (nest("FOR i FROM 1 TO 1 DO", "ENDFOR", 25), 5 + MAX_STATEMENT_NESTING),
     (nest("TEST x CASE 1:", "ENDTEST", 17), 5 + MAX_STATEMENT_NESTING),
-], ids=["sum500", "paren300", "minus100", "abs40", "if99", "while40", "for25", "test17"])
+], ids=["sum500", "paren300", "minus100", "abs80", "if99", "while40", "for25", "test17"])
 def test_too_deep_is_a_rapid_error_naming_the_line(body, line):
     with pytest.raises(RapidSyntaxError) as ei:
         load_program(module(body), "n.mod")
@@ -410,3 +410,58 @@ def test_run_file_refuses_non_regular_files(tmp_path, source):
         source = tmp_path / "fifo"
     with pytest.raises(OSError, match="not a regular file"):
         run_file(source)
+
+
+@pytest.mark.parametrize("handler", [False, True])
+def test_an_elseif_chain_of_4000_branches_loads_and_runs_the_one_that_holds(handler):
+    """Python's elif nests in its syntax tree (3,000 of them cannot compile): a long RAPID chain
+    is flat ifs on a branch number, bounded only by the task's token cap."""
+    chain = ("    IF x = 0 THEN\n      y := -1;\n"
+             + "".join(f"    ELSEIF x = {i} THEN\n      y := {i};\n" for i in range(1, 4000))
+             + "    ELSE\n      y := -2;\n    ENDIF")
+    decls = "VAR num x := 3210;\n  VAR num y := 0;"
+    vc = VirtualController(load_program(module(chain, handler=handler, decls=decls), "n.mod"))
+    vc.run()
+    assert vc.data("y") == 3210
+    vc = VirtualController(load_program(module(chain, handler=handler, decls=decls.replace("3210", "7777")), "n.mod"))
+    vc.run()
+    assert vc.data("y") == -2
+
+
+def test_a_sum_of_64_terms_and_labels_in_nested_loops_load():
+    """Real programs sum more than 33 terms: an expression may be MAX_EXPRESSION_NESTING (64) deep."""
+    assert MAX_EXPRESSION_NESTING >= 64
+    body = "    x := " + " + ".join(["1"] * 65) + ";"
+    vc = VirtualController(load_program(module(body), "n.mod"))
+    vc.run()
+    assert vc.data("x") == 65
+    loops = nest("FOR i FROM 1 TO 1 DO", "ENDFOR", 6, "lab1:\n x := x + 1;")
+    vc = VirtualController(load_program(module(loops), "n.mod"))
+    vc.run()
+    assert vc.data("x") == 2
+
+
+def test_a_stack_overflow_names_the_line_of_the_call():
+    src = module("    Down 1;", decls="VAR num x;\n  PROC Down(num n)\n    Down n + 1;\n  ENDPROC")
+    with pytest.raises(RapidRuntimeError, match=r"^n\.mod:4: ERR_STACKOVERFLOW: routine calls nested too deeply$"):
+        VirtualController(load_program(src, "n.mod")).run()
+
+
+def test_num_and_dnum_overflow_are_err_numoverflow_in_the_interpreter_s_words():
+    src = module("    x := 1E38;\n    x := x * 10;")
+    with pytest.raises(RapidRuntimeError) as ei:
+        VirtualController(load_program(src, "n.mod")).run()
+    assert str(ei.value) == ("n.mod:6: ERR_NUMOVERFLOW: the result is out of the num range"
+                             " (its magnitude is at most 3.40282E+38)")
+    src = module("    d := 1E308 * 10;\n  ERROR\n    IF ERRNO = ERR_NUMOVERFLOW x := 99;\n    TRYNEXT;",
+                 decls="VAR num x;\n  VAR dnum d;")
+    vc = VirtualController(load_program(src, "n.mod"))
+    vc.run()
+    assert vc.data("x") == 99     # not inf: an error an ERROR handler sees
+
+
+def test_a_long_literal_is_cut_in_the_message():
+    with pytest.raises(RapidSyntaxError) as ei:
+        load_program(module("    x := " + "9" * 100_000 + ";"), "n.mod")
+    msg = str(ei.value)
+    assert len(msg) < 200 and "(100000 characters) is out of the num range" in msg
