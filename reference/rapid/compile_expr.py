@@ -8,7 +8,7 @@ from . import ast as A
 from . import lib_pose
 from . import runtime as RT
 from .calls import signal_arg as _signal_arg
-from .errors import RapidSemanticError
+from .errors import RapidSemanticError, cut
 from .rtypes import FIELD_INDEX, OPAQUE, RECORDS, SIGNALS, ArrT, is_num, is_record
 from .symbols import CE, LV
 from .symbols import rnd as _rnd
@@ -46,6 +46,8 @@ class ExpressionCompiler:
         return fi, RECORDS[rtype][fi][1]
 
     def lvalue(self, ctx, e, for_ref=False) -> LV:
+        if isinstance(e, A.PlaceholderExpr):
+            self.unsupported(e, f"placeholder {e.text} (RobotStudio) where a variable goes: not runnable")
         if isinstance(e, A.Name):
             s = ctx.lookup(e.key)
             if s is None:
@@ -133,6 +135,9 @@ class ExpressionCompiler:
             self.err(e, f"unknown function '{e.name}'")
         if sig.kind != "FUNC":
             self.err(e, f"'{e.name}' is a {sig.kind.lower()}, not a function")
+        ph = next((a.value for a in e.args if isinstance(a.value, A.PlaceholderExpr)), None)
+        if ph is not None:   # an argument still to be written: the call stops the run there
+            return CE(f"_placeholder({ph.text!r})", sig.rettype)
         bound = self.bind(sig, e.args, e)
         if sig.builtin is not None:
             self._check_target(sig, e)
@@ -182,16 +187,46 @@ class ExpressionCompiler:
         return CE(code, want)
 
     def expr(self, ctx, e, want=None) -> CE:
+        try:
+            return self._expr(ctx, e, want)
+        except RapidSemanticError as exc:
+            # A bare name that is no data is taken for a signal's value (a num). When that value
+            # does not fit where the name stands (compared with a bool, indexed, a component
+            # taken), the name is data the program does not declare: say so, not the type error
+            # that follows from reading it as a num.
+            unknown = self._unknown_operand(ctx, e)
+            if unknown is None or "undeclared identifier" in str(exc.message):
+                raise
+            self.err(unknown, f"undeclared identifier '{unknown.name}'")
+
+    def _unknown_operand(self, ctx, e):
+        """The operand of e (a direct one) that is a bare name of no data and no routine, or None."""
+        if isinstance(e, A.Binary):
+            operands = (e.left, e.right)
+        elif isinstance(e, (A.Field, A.Index)):
+            operands = (e.base,)
+        elif isinstance(e, A.Unary):
+            operands = (e.operand,)
+        else:
+            return None
+        for o in operands:
+            if isinstance(o, A.Name) and ctx.lookup(o.key) is None and self.lookup_routine(o.key) is None:
+                return o
+        return None
+
+    def _expr(self, ctx, e, want=None) -> CE:
         if isinstance(e, A.NumLit):
             v = float(e.text)
             if want == "dnum":
+                if v in (float("inf"), float("-inf")):
+                    self.err(e, f"number {cut(e.text)} is out of the dnum range")
                 return CE(repr(v), "dnum", v, True)
             try:
                 v32 = RT.f32(v)
             except OverflowError:  # struct packs up to FLT_MAX and a little beyond, then refuses
                 v32 = float("inf")
             if v32 in (float("inf"), float("-inf")):
-                self.err(e, f"number {e.text} is out of the num range")
+                self.err(e, f"number {cut(e.text)} is out of the num range")
             return CE(repr(v32), "num", v32, True)
         if isinstance(e, A.StrLit):
             if len(e.value) > RT.STRMAX:
@@ -201,6 +236,8 @@ class ExpressionCompiler:
             return CE(repr(e.value), "bool", e.value, True)
         if isinstance(e, A.Name):
             return self.name(ctx, e, want)
+        if isinstance(e, A.PlaceholderExpr):   # stops the run where evaluated: of the type wanted
+            return CE(f"_placeholder({e.text!r})", want if want not in (None, "any") else "num")
         if isinstance(e, A.Field):
             b = self.expr(ctx, e.base)
             fi, ft = self.component(e, b.type)
@@ -375,7 +412,10 @@ class ExpressionCompiler:
             rt = "dnum" if "dnum" in (ta, tb) else "num"
             if op in ("+", "-", "*", "/"):
                 code = f"{a.code} {op} {b.code}"
-                r = CE(_rnd(code) if rt == "num" and not _exact_op(op, a, b) else f"({code})", rt)
+                if rt == "dnum":   # a float64 result beyond its range is ERR_NUMOVERFLOW, never inf
+                    r = CE(f"_dchk({code})", rt)
+                else:
+                    r = CE(_rnd(code) if not _exact_op(op, a, b) else f"({code})", rt)
             elif op == "DIV":
                 r = CE(f"_idiv{'d' if rt == 'dnum' else ''}({a.code}, {b.code})", rt)
             elif op == "MOD":

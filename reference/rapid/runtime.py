@@ -15,7 +15,7 @@ import re
 import struct
 from decimal import ROUND_DOWN, ROUND_HALF_UP, Context, Decimal
 
-from .errors import ERRNUM, RapidRunError, run_error, sys_error
+from .errors import ERRNUM, FatalError, RapidRunError, run_error, sys_error
 
 _F = struct.Struct("<f")
 _p = _F.pack
@@ -151,14 +151,27 @@ def setagg(dst: list, src: list):
     for i, v in enumerate(src):
         if v.__class__ is list:
             setagg(dst[i], v)
+        elif v.__class__ in COPIED_OBJECTS:
+            dst[i] = v.copy()
         else:
             dst[i] = v
 
 
+# Classes of objects that a record may hold and that are copied with it (rawbytes: a record
+# component of that type is a value of its own in each copy, not shared); lib_socket adds RawBytes.
+COPIED_OBJECTS: set = set()
+
+
 def copy(v):
     if v.__class__ is list:
-        return [copy(x) if x.__class__ is list else x for x in v]
+        return [copy(x) if x.__class__ is list else (x.copy() if x.__class__ in COPIED_OBJECTS else x)
+                for x in v]
     return v
+
+
+def placeholder(text: str):
+    """RobotStudio's placeholder reached by the run: the program is not finished there."""
+    raise FatalError("ERR_PLACEHOLDER", f"placeholder {text} (RobotStudio): not runnable")
 
 
 def forvals(a, b, s=None):
@@ -502,6 +515,15 @@ def rerr(n):
     return RapidRunError(float(n), "raised by RAISE")
 
 
+
+def dchk(x: float) -> float:
+    """A dnum operator's result: beyond the float64 range (inf) is ERR_NUMOVERFLOW, as for num."""
+    if x - x != 0.0:   # inf or nan (an operand already out of range cannot be one: it raised)
+        raise run_error("ERR_NUMOVERFLOW", "the result is out of the dnum range"
+                                           " (its magnitude is at most 1.79769E+308)")
+    return x
+
+
 def conv(e: BaseException) -> RapidRunError:
     """Python arithmetic exceptions of the generated code -> RAPID errors (same traceback)."""
     if e.__class__ is RapidRunError:
@@ -509,7 +531,11 @@ def conv(e: BaseException) -> RapidRunError:
     if isinstance(e, ZeroDivisionError):
         ne = RapidRunError(ERRNUM["ERR_DIVZERO"], "division by zero")
     elif isinstance(e, OverflowError):
-        ne = RapidRunError(ERRNUM["ERR_NUMOVERFLOW"], str(e))
+        # Python's wording ("float too large to pack with f format") names its own internals:
+        # the float32 rounding of a num result beyond the num range, or an integer conversion
+        ne = RapidRunError(ERRNUM["ERR_NUMOVERFLOW"], "the result is out of the num range (its magnitude is"
+                                                      " at most 3.40282E+38)" if "pack" in str(e)
+                           else "the value is out of range (an overflow)")
     else:
         ne = RapidRunError(ERRNUM["ERR_ARGVALERR"], str(e))
     ne.__traceback__ = e.__traceback__
@@ -547,7 +573,8 @@ class GotoJump(Exception):
 BASE_NS = {
     "_p": _p, "_u": _u, "_ix": ix, "_oob": oob, "_cat": cat, "_strchk": strchk,
     "_idiv": idiv, "_imod": imod, "_idivd": idivd, "_imodd": imodd, "_setagg": setagg,
-    "_copy": copy, "_forvals": forvals, "_ABSENT": ABSENT, "_SKIP": SKIP, "_pres": pres,
+    "_copy": copy, "_dchk": dchk, "_placeholder": placeholder, "_forvals": forvals, "_ABSENT": ABSENT,
+    "_SKIP": SKIP, "_pres": pres,
     "_CATCH": CATCH, "_conv": conv, "_rerr": rerr, "_fncnoret": fncnoret, "_retry": retry,
     "_RapidRunError": RapidRunError, "_intval": intval, "_syserr": sys_error, "_GOTO": GotoJump,
     "_b_abs": b_abs, "_b_sqrt": b_sqrt, "_b_exp": b_exp, "_b_pow": b_pow, "_b_sin": b_sin,

@@ -49,7 +49,8 @@ def test_clean_program_of_several_modules_and_a_system_module(tmp_path):
     # a bare name that is no data is taken for a signal's value; without --signal check reports it
     d = write(tmp_path, "d.mod", "MODULE D\n  PROC main()\n    IF doorr = 1 TPWrite \"open\";\n  ENDPROC\nENDMODULE\n")
     rc, out, _ = cli("check", d)
-    assert rc == 2 and out.startswith(f"{d}:3:8: semantic error: undeclared identifier 'doorr' (a signal?")
+    assert rc == 2 and out == (f"{d}:3:8: semantic error: undeclared identifier 'doorr' (a signal? declare it with"
+                               f" --signal or --signals)\n")
     assert cli("check", d, "--signal", "doorr=di")[0] == 0
 
 
@@ -83,7 +84,7 @@ ENDMODULE
     # the first error of each routine, in file order; the second error of main waits for the first's fix
     assert out.splitlines() == [
         f"{a}:3:5: semantic error: unknown procedure 'Frob'",
-        f"{a}:7:5: unsupported: not supported by this interpreter: WaitSyncTask",
+        f"{a}:7:5: unsupported: not supported by this interpreter: WaitSyncTask (option Multitasking)",
         f"{a}:10:12: semantic error: type mismatch: expected num, got string",
         f"{b}:3:5: unsupported: not supported by this interpreter: late binding (%...%)",
     ]
@@ -106,7 +107,7 @@ def test_json_lists_file_line_col_kind_message(tmp_path):
     rc, out, _ = cli("check", "--json", a)
     assert rc == 2
     assert json.loads(out) == [{"file": str(a), "line": 2, "col": 19, "kind": "unsupported",
-                                "message": "not supported by this interpreter: wztemporary"}]
+                                "message": "not supported by this interpreter: wztemporary (option World Zones)"}]
     ok = write(tmp_path, "ok.mod", "MODULE Ok\n  PROC main()\n  ENDPROC\nENDMODULE\n")
     assert cli("check", "--json", ok)[:2] == (0, "[]\n")
 
@@ -225,3 +226,41 @@ def test_help_names_the_json_keys():
     text = " ".join(buf.getvalue().split())
     for key in ("file, line, col", "kind", "message", "first error of every routine"):
         assert key in text
+
+
+def test_robotstudio_placeholders_load_with_a_note_each(tmp_path):
+    """The RAPID kernel manual's placeholders (what RobotStudio leaves in unfinished code, found in
+    controller backups) are no syntax error: check notes each on stderr and exits 0."""
+    a = write(tmp_path, "a.mod", "MODULE A\n  <DDN>\n  PROC main()\n    <SMT>\n    TPWrite \"x\" \\Num:=<EXP>;\n"
+                                 "  ENDPROC\nENDMODULE\n")
+    rc, out, err = cli("check", a)
+    assert (rc, out) == (0, "")
+    assert err.splitlines() == [
+        f"{a}:2:3: note: placeholder <DDN> (RobotStudio): not runnable",
+        f"{a}:4:5: note: placeholder <SMT> (RobotStudio): not runnable",
+        f"{a}:5:23: note: placeholder <EXP> (RobotStudio): not runnable",
+        "fswgen: check: 1 module(s) load as one program (target irc5)",
+    ]
+
+
+@pytest.mark.parametrize("body, col, name", [
+    ("IF foo = TRUE TPWrite \"x\";", 8, "foo"),          # a signal's value is a num, not a bool
+    ("b := bar{1} = 2;", 10, "bar"),                    # a signal is no array
+    ("b := rec.x = 2;", 10, "rec"),                     # nor a record
+    ("s := \"a\" + word;", 16, "word"),                 # nor a string
+    ("b := NOT flag;", 14, "flag"),                     # nor a bool
+])
+def test_an_undeclared_name_is_undeclared_never_a_type_error_downstream(tmp_path, body, col, name):
+    a = write(tmp_path, "a.mod", f"MODULE A\n  VAR bool b;\n  VAR string s;\n  PROC main()\n    {body}\n"
+                                 "  ENDPROC\nENDMODULE\n")
+    rc, out, _ = cli("check", a)
+    assert (rc, out) == (2, f"{a}:5:{col}: semantic error: undeclared identifier '{name}'\n")
+
+
+def test_signals_of_an_eio_file_are_checked_as_the_run_declares_them(tmp_path):
+    eio = write(tmp_path, "EIO.cfg", 'EIO_SIGNAL:\n  -Name "doorr" -SignalType "DI"\n')
+    d = write(tmp_path, "d.mod", "MODULE D\n  PROC main()\n    IF doorr = 1 TPWrite \"open\";\n  ENDPROC\nENDMODULE\n")
+    assert cli("check", d, "--signals", eio)[:2] == (0, "")
+    other = write(tmp_path, "other.cfg", 'EIO_SIGNAL:\n  -Name "door" -SignalType "DI"\n')
+    rc, out, _ = cli("check", d, "--signals", other)
+    assert rc == 2 and "undeclared identifier 'doorr'" in out
