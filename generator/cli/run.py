@@ -105,6 +105,8 @@ def cmd_run(args) -> int:
         raise RunInputError("--input: with --job the job's simulated plant gives the inputs")
     inputs = _inputs(args.input, signals)
     program = load_modules(paths, target)
+    if args.trace and job is None:   # the samples come from the job's simulated plant: nothing to write
+        raise RunInputError(f"--trace {args.trace}: needs --job (the trace holds the simulated plant's samples)")
     settings = {}
     if args.stop_at is not None:
         if not args.stop_at >= 0:
@@ -157,6 +159,11 @@ def cmd_run(args) -> int:
                 if "entry" not in inspect.signature(run_cell).parameters:
                     raise RunInputError("--entry with --job: this cell runs main only")
                 settings["entry"] = args.entry
+            if "max_wall_s" not in settings:  # a long weld is not cut short: its budget grows with its samples
+                from fswgen.reference.cell import wall_budget_s
+                from fswgen.verification.oracle import expected_samples
+
+                settings["max_wall_s"] = wall_budget_s(expected_samples(job))
             run = run_cell(program, job.wiring(), plant, files_dir=files_dir, tpwrite=tp,
                            devices=job.file_devices(), **settings)
             result = run.result
@@ -176,6 +183,7 @@ def cmd_run(args) -> int:
         return 1
     traps = ", ".join(f"{n} {c}" for n, c in result.traps_run.items()) or "no traps"
     ended = {"max_time": "stopped by the time limit", "stop": "stopped by Stop", "exit": "ended by EXIT",
+             "exitcycle": "ended its cycle by ExitCycle",
              "outside": "stopped from outside (--stop-at)"}
     how = ended.get(result.stop_reason, f"{args.entry} returned")
     print(f"fswgen: {path}: {how} at t = {result.end_time_s:.3f} s ({result.stop_reason}); {traps};"

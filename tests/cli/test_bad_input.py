@@ -433,8 +433,16 @@ RAPID_CASES = [
 @pytest.mark.parametrize("data,needles", [c[1:] for c in RAPID_CASES], ids=[c[0] for c in RAPID_CASES])
 def test_bad_rapid_run_refused(data, needles, tmp_path):
     (tmp_path / "bad.mod").write_bytes(data)
-    refused(cli("run", "bad.mod", "--files", "files", "--trace", "t.csv", cwd=tmp_path), "fswgen: ", *needles)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.mod"]  # no files/ folder, no trace
+    refused(cli("run", "bad.mod", "--files", "files", cwd=tmp_path), "fswgen: ", *needles)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.mod"]  # no files/ folder
+
+
+def test_run_trace_without_a_job_is_refused_before_the_run(tmp_path):
+    """The trace holds the simulated plant's samples: without --job there are none, so --trace
+    cannot write what it promises (it used to exit 0 and write nothing)."""
+    (tmp_path / "ok.mod").write_text(MAIN_OK)
+    refused(cli("run", "ok.mod", "--trace", "t.csv", cwd=tmp_path), "--trace t.csv: needs --job")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ok.mod"]
 
 
 @pytest.mark.parametrize("data,needles", [c[1:] for c in RAPID_CASES[:4]], ids=[c[0] for c in RAPID_CASES[:4]])
@@ -443,7 +451,7 @@ def test_bad_rapid_verify_refused(data, needles, tmp_path):
     # verify starts main or the job's entry routine (a module may be loaded beside the cell's main)
     if b"PROC main" not in data:
         needles = ["bad.mod: neither PROC main nor the job's entry routine FswWeld_fig7_constant"]
-    refused(cli("verify", "bad.mod", "--job", "fig7_constant", cwd=tmp_path), "fswgen: ", *needles)
+    refused(cli("verify", "--edited", "bad.mod", "--job", "fig7_constant", cwd=tmp_path), "fswgen: ", *needles)
 
 
 @pytest.mark.parametrize("command", ["run", "verify"])
@@ -468,7 +476,7 @@ def test_run_files_folder_that_is_a_file(tmp_path):
 def test_verify_module_stopping_on_an_error_fails_exit_1(tmp_path):
     (tmp_path / "div.mod").write_text(
         "MODULE M\n  VAR num x := 0;\n  PROC main()\n    x := 1 / x;\n  ENDPROC\nENDMODULE\n")
-    r = cli("verify", "div.mod", "--job", "fig7_constant", cwd=tmp_path)
+    r = cli("verify", "--edited", "div.mod", "--job", "fig7_constant", cwd=tmp_path)
     assert r.returncode == 1 and "Traceback" not in r.stderr
     assert "FAIL div.mod: the module stopped: div.mod:4: ERR_DIVZERO" in r.stdout
 

@@ -265,5 +265,6 @@ def test_verify_has_a_run_time_error_case_and_fails_a_module_without_the_handler
     assert len(cases) == 1
     text = (JOBS_DIR.parent.parent / "rapid_out" / f"{name}.mod").read_text(encoding="latin-1")
     (tmp_path / f"{name}.mod").write_text(_without_trap_handler(text), encoding="latin-1")
-    reports, stopped = verify_modules([tmp_path / f"{name}.mod"], job.path)
+    # (hand-edited: verify runs the behaviour of a file that is not the job's module only when asked to)
+    reports, stopped = verify_modules([tmp_path / f"{name}.mod"], job.path, edited=True)
     assert reports == [] and "ERR_NUMOVERFLOW" in str(stopped[0][1])  # verify fails it
