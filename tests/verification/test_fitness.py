@@ -334,9 +334,10 @@ def test_accepted_weld_job_stays_in_the_envelope_and_a_dead_sensor_stops_it(raw,
         log = parse_log(run.file_text(job.log_file), "log")
         assert log.column("fault")[-1] != 0, opts
         k_dead = round(1.0 / T)
-        t_stop = run.moves[3]["t_start_s"] - run.moves[2]["t_start_s"]  # the traverse ended
+        # the traverse ended: the way out starts (fswgen.verification.oracle's motion indices)
+        t_stop = run.moves[oracle.EXIT]["t_start_s"] - run.moves[oracle.TRAVERSE]["t_start_s"]
         assert t_stop <= (k_dead + 1) * T + frozen * T + T + 1e-6, (opts, t_stop)
-        assert len(run.moves) == 5 and run.moves[4]["target_mm"][2] > job["robot"]["start_mm"][2]
+        assert len(run.moves) == 6 and run.moves[5]["target_mm"][2] > job["robot"]["start_mm"][2]
 
 
 def test_step_test_is_stopped_by_the_corrread_check_on_a_robot_that_adds():
