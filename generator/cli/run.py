@@ -29,7 +29,8 @@ def register(sub) -> None:
                    help="let the program bind or connect to this loopback address (127.0.0.1 or localhost;"
                         " repeatable); sockets are off otherwise")
     r.add_argument("--max-wall-s", type=float, metavar="SECONDS",
-                   help="stop the run after this much real time (default 10 s; socket waits count)")
+                   help="stop the run after this much real time (default 10 s, with --job more the longer the weld;"
+                        " socket waits count)")
     r.add_argument("--job", help="run against this job's simulated plant")
     r.add_argument("--files", metavar="DIR",
                    help="folder standing for the controller's file device (default: memory): a folder of its own,"
