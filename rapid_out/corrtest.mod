@@ -37,10 +37,14 @@ MODULE corrtest
   LOCAL CONST robtarget P_START := [[0, 0, 0], [0, 1, 0, 0], [0, 0, 0, 0], [9E+09, 9E+09, 9E+09, 9E+09, 9E+09, 9E+09]];
   LOCAL CONST robtarget P_END := [[40, 0, 0], [0, 1, 0, 0], [0, 0, 0, 0], [9E+09, 9E+09, 9E+09, 9E+09, 9E+09, 9E+09]];
   LOCAL CONST speeddata V_TRAVEL := [50, 500, 5000, 1000];
+  LOCAL CONST speeddata V_APPROACH := [10, 500, 5000, 1000];
   LOCAL CONST speeddata V_PLUNGE := [0.5, 500, 5000, 1000];
   LOCAL CONST speeddata V_WELD := [2, 500, 5000, 1000];
   LOCAL CONST speeddata V_RETRACT := [5, 500, 5000, 1000];
   LOCAL CONST num APPROACH_MM := 20;
+  ! The approach's joint move goes to, and the retract ends at, the safe height SAFE_MM
+  ! above the surface (robot.safe_height_mm)
+  LOCAL CONST num SAFE_MM := 50;
   ! The traverse in TRAV_N segments of at most 1 s, the step of each from P_START, mm
   LOCAL CONST num TRAV_N := 20;
   LOCAL CONST num TRAV_DX := 2;
@@ -61,7 +65,7 @@ MODULE corrtest
   LOCAL VAR num d_prev;  ! depth command of the last sample, mm
   LOCAL VAR num z_robot;  ! CRobT's z at the start of the sample, mm (for the record)
   LOCAL VAR robtarget p_now;
-  LOCAL VAR num fault;  ! 0, or why the test stopped: 1 sensor range, 5 force in air, 4 path correction
+  LOCAL VAR num fault;  ! 0, or why the test stopped: 1 sensor range, 5 force in air, 4 path correction, 6 run-time error
 
   ! Interrupt, path correction, log file
   LOCAL VAR intnum ir_sample;
@@ -89,8 +93,11 @@ MODULE corrtest
       TPWrite "FSW: no log file, the weld does not start";
       RETURN;
     ENDIF
-    ! Approach above the start point, down at V_PLUNGE to the test height D0, dwell
-    MoveJ Offs(P_START, 0, 0, -CORR_SIGN * APPROACH_MM), V_TRAVEL, fine, tool0 \WObj:=wobj0;
+    ! Approach: a joint move only to the safe height above the start point, then
+    ! straight down at V_APPROACH (a bounded speed) to the approach point
+    MoveJ Offs(P_START, 0, 0, -CORR_SIGN * SAFE_MM), V_TRAVEL, fine, tool0 \WObj:=wobj0;
+    MoveL Offs(P_START, 0, 0, -CORR_SIGN * APPROACH_MM), V_APPROACH, fine, tool0 \WObj:=wobj0;
+    ! Down at V_PLUNGE to the test height D0, dwell
     InitTest;
     in_plate := TRUE;
     MoveL Offs(P_START, 0, 0, CORR_SIGN * D0), V_PLUNGE, fine, tool0 \WObj:=wobj0;
@@ -133,12 +140,12 @@ MODULE corrtest
     Cleanup;
   ENDPROC
 
-  ! Straight up from where the tool is to the approach height (it is above the
-  ! plate: no way out of it)
+  ! Straight up from where the tool is to the safe height (it is above the plate:
+  ! no way out of it)
   LOCAL PROC Retract()
     p_here := CRobT(\Tool:=tool0 \WObj:=wobj0);
     in_plate := FALSE;
-    MoveL Offs(p_here, 0, 0, -CORR_SIGN * (APPROACH_MM + d_prev)), V_RETRACT, fine, tool0 \WObj:=wobj0;
+    MoveL Offs(p_here, 0, 0, -CORR_SIGN * (SAFE_MM + d_prev)), V_RETRACT, fine, tool0 \WObj:=wobj0;
   ENDPROC
 
   ! No interrupt, no connected correction, no open log file (each only once)
@@ -202,6 +209,8 @@ MODULE corrtest
       TPWrite "FSW: force in air (contact or wiring) at sample " + NumToStr(k, 0);
     CASE 4:
       TPWrite "FSW: path correction mismatch at sample " + NumToStr(k, 0);
+    CASE 6:
+      TPWrite "FSW: run-time error in the sampling trap at sample " + NumToStr(k, 0);
     ENDTEST
     StopMove;
     ClearPath;
@@ -271,5 +280,13 @@ MODULE corrtest
     d_prev := d;
     LogSample;
     k := k + 1;
+  ERROR
+    ! A run-time error in the sample (an overflow, say): a TRAP has no caller to pass it
+    ! to, and without a handler the run would stop with the tool in the plate and the
+    ! correction on. The weld ends as a guard ends it: the state of the last sample held
+    ! and logged, the pendant told, the traverse stopped, the tool retracted
+    fault := 6;
+    FaultStop;
+    RETURN;
   ENDTRAP
 ENDMODULE

@@ -70,10 +70,14 @@ MODULE fig7_robust
   LOCAL CONST robtarget P_START := [[0, 0, 0], [0, 1, 0, 0], [0, 0, 0, 0], [9E+09, 9E+09, 9E+09, 9E+09, 9E+09, 9E+09]];
   LOCAL CONST robtarget P_END := [[200, 0, 0], [0, 1, 0, 0], [0, 0, 0, 0], [9E+09, 9E+09, 9E+09, 9E+09, 9E+09, 9E+09]];
   LOCAL CONST speeddata V_TRAVEL := [50, 500, 5000, 1000];
+  LOCAL CONST speeddata V_APPROACH := [10, 500, 5000, 1000];
   LOCAL CONST speeddata V_PLUNGE := [0.5, 500, 5000, 1000];
   LOCAL CONST speeddata V_WELD := [2.18, 500, 5000, 1000];
   LOCAL CONST speeddata V_RETRACT := [5, 500, 5000, 1000];
   LOCAL CONST num APPROACH_MM := 5;
+  ! The approach's joint move goes to, and the retract ends at, the safe height SAFE_MM
+  ! above the surface (robot.safe_height_mm)
+  LOCAL CONST num SAFE_MM := 50;
   ! The traverse in TRAV_N segments of at most 1 s, the step of each from P_START, mm
   LOCAL CONST num TRAV_N := 92;
   LOCAL CONST num TRAV_DX := 2.173913;
@@ -114,7 +118,7 @@ MODULE fig7_robust
   LOCAL VAR num limited;  ! 1 when a limit acted
   LOCAL VAR num y_last;  ! last reading, for the frozen-sensor guard
   LOCAL VAR num n_same;  ! readings equal to the last one, in a row
-  LOCAL VAR num fault;  ! 0, or why the weld stopped: 1 sensor range, 2 sensor frozen, 3 force maximum, 4 path correction
+  LOCAL VAR num fault;  ! 0, or why the weld stopped: 1 sensor range, 2 sensor frozen, 3 force maximum, 4 path correction, 6 run-time error
   LOCAL VAR num overruns;  ! samples that started more than LATE_S late
 
   ! Interrupt, path correction, log file
@@ -143,8 +147,11 @@ MODULE fig7_robust
       TPWrite "FSW: no log file, the weld does not start";
       RETURN;
     ENDIF
-    ! Approach above the start point, plunge at V_PLUNGE (within the depth rate) to D0, dwell
-    MoveJ Offs(P_START, 0, 0, -CORR_SIGN * APPROACH_MM), V_TRAVEL, fine, tool0 \WObj:=wobj0;
+    ! Approach: a joint move only to the safe height above the start point, then
+    ! straight down at V_APPROACH (a bounded speed) to the approach point
+    MoveJ Offs(P_START, 0, 0, -CORR_SIGN * SAFE_MM), V_TRAVEL, fine, tool0 \WObj:=wobj0;
+    MoveL Offs(P_START, 0, 0, -CORR_SIGN * APPROACH_MM), V_APPROACH, fine, tool0 \WObj:=wobj0;
+    ! Plunge at V_PLUNGE (within the depth rate) to D0, dwell
     InitCtrl;
     in_plate := TRUE;
     MoveL Offs(P_START, 0, 0, CORR_SIGN * D0), V_PLUNGE, fine, tool0 \WObj:=wobj0;
@@ -187,13 +194,14 @@ MODULE fig7_robust
     Cleanup;
   ENDPROC
 
-  ! Straight up from where the tool is: out of the plate at V_PLUNGE (within the
-  ! depth rate), then to the approach height
+  ! Straight up from where the tool is: out of the plate and up to the approach
+  ! height (above the highest plate the job allows) at V_PLUNGE, within the depth
+  ! rate; only then at V_RETRACT to the safe height
   LOCAL PROC Retract()
     p_here := CRobT(\Tool:=tool0 \WObj:=wobj0);
-    MoveL Offs(p_here, 0, 0, -CORR_SIGN * d_prev), V_PLUNGE, fine, tool0 \WObj:=wobj0;
+    MoveL Offs(p_here, 0, 0, -CORR_SIGN * (APPROACH_MM + d_prev)), V_PLUNGE, fine, tool0 \WObj:=wobj0;
     in_plate := FALSE;
-    MoveL Offs(p_here, 0, 0, -CORR_SIGN * (APPROACH_MM + d_prev)), V_RETRACT, fine, tool0 \WObj:=wobj0;
+    MoveL Offs(p_here, 0, 0, -CORR_SIGN * (SAFE_MM + d_prev)), V_RETRACT, fine, tool0 \WObj:=wobj0;
   ENDPROC
 
   ! No interrupt, no connected correction, no open log file (each only once)
@@ -286,6 +294,8 @@ MODULE fig7_robust
       TPWrite "FSW: force above maximum at sample " + NumToStr(k, 0);
     CASE 4:
       TPWrite "FSW: path correction mismatch at sample " + NumToStr(k, 0);
+    CASE 6:
+      TPWrite "FSW: run-time error in the sampling trap at sample " + NumToStr(k, 0);
     ENDTEST
     StopMove;
     ClearPath;
@@ -407,5 +417,13 @@ MODULE fig7_robust
     d_prev := d;
     LogSample;
     k := k + 1;
+  ERROR
+    ! A run-time error in the sample (an overflow, say): a TRAP has no caller to pass it
+    ! to, and without a handler the run would stop with the tool in the plate and the
+    ! correction on. The weld ends as a guard ends it: the state of the last sample held
+    ! and logged, the pendant told, the traverse stopped, the tool retracted
+    fault := 6;
+    FaultStop;
+    RETURN;
   ENDTRAP
 ENDMODULE

@@ -116,12 +116,14 @@ def _robot(job: Job, target: str) -> dict:
         "conf": [str(int(c)) for c in path.robconf],
         "speeds": {
             "V_TRAVEL": path.travel_speed_mm_s,
+            "V_APPROACH": path.approach_speed_mm_s,
             # plunge and the way out of the plate: never faster than the depth rate limit
             "V_PLUNGE": job.plunge_speed_mm_s,
             "V_WELD": job.v_mm_s,
             "V_RETRACT": path.retract_speed_mm_s,
         },
         "approach_mm": path.approach_height_mm,
+        "safe_mm": path.safe_height_mm,
         "plate_tolerance_mm": path.plate_tolerance_mm,
         "dwell_s": path.dwell_s,
         # checked here, so that a name RAPID cannot hold is a JobError naming the key

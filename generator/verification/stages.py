@@ -23,7 +23,8 @@ from fswgen.reference.cell import FaultySensor, RecordedForce, run_cell, wall_bu
 from fswgen.reference.f32 import f32
 from fswgen.reference.rapid.controller import VirtualController
 from fswgen.reference.module_contract import (
-    CORR_TOL_MM, FAULT_CONTACT, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SENSOR_FROZEN, FAULT_SENSOR_RANGE, Y_LOGGABLE_KN,
+    CORR_TOL_MM, FAULT_CONTACT, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SAMPLE_ERROR, FAULT_SENSOR_FROZEN,
+    FAULT_SENSOR_RANGE, Y_LOGGABLE_KN,
 )
 from fswgen.reference.tracking_controller import fault_pendant_lines
 from fswgen.verification import oracle
@@ -405,6 +406,17 @@ class GuardCase:
     fault: int  # the fault the run must end with (FAULT_NONE: it runs to its end)
 
 
+#: a reading beyond the float32 range: the module's scaling statement raises ERR_NUMOVERFLOW in the TRAP, whose
+#: ERROR handler must end the run through the guards' fault path (fault 6)
+OVERFLOW_READING_KN = 1e39
+
+
+def overflow_case(job: Job) -> GuardCase:
+    def make(seed):
+        return FaultySensor(job.plant(seed), round(2.0 / job.T_s), OVERFLOW_READING_KN)
+    return GuardCase(f"reading {OVERFLOW_READING_KN:g} kN (run-time error in the trap)", make, FAULT_SAMPLE_ERROR)
+
+
 def weld_guard_cases(job: Job) -> list[GuardCase]:
     """Sensor faults from t = 2 s, just beyond and just inside each guard's threshold.
 
@@ -435,6 +447,7 @@ def weld_guard_cases(job: Job) -> list[GuardCase]:
     out.append(GuardCase(f"reading {Y_LOGGABLE_KN:g} kN", bad_reading(Y_LOGGABLE_KN), FAULT_SENSOR_RANGE))
     out.append(GuardCase("sensor frozen", plant_with(freeze_at_s=2.0), FAULT_SENSOR_FROZEN))
     out.append(GuardCase("sensor frozen from the start", plant_with(freeze_at_s=0.0), FAULT_SENSOR_FROZEN))
+    out.append(overflow_case(job))
     return out
 
 
@@ -453,6 +466,7 @@ def steptest_guard_cases(job: Job) -> list[GuardCase]:
         cases.append(GuardCase(f"reading {x:g} kN", reading(x), code))
     cases.append(GuardCase("reading NaN", reading(math.nan), FAULT_SENSOR_RANGE))
     cases.append(GuardCase(f"reading {Y_LOGGABLE_KN:g} kN", reading(Y_LOGGABLE_KN), FAULT_SENSOR_RANGE))
+    cases.append(overflow_case(job))
     return cases
 
 
@@ -480,6 +494,7 @@ def corrtest_guard_cases(job: Job) -> list[GuardCase]:
         cases.append(GuardCase(f"reading the first {x:+g} kN", reading(x, relative=True), code))
     cases.append(GuardCase("reading NaN", reading(math.nan), FAULT_SENSOR_RANGE))
     cases.append(GuardCase(f"reading {Y_LOGGABLE_KN:g} kN", reading(Y_LOGGABLE_KN), FAULT_SENSOR_RANGE))
+    cases.append(overflow_case(job))
     return cases
 
 
@@ -552,7 +567,7 @@ class LateSamples(Stage):
                                "samples along a traverse"))
             return
         stage.samples = len(log)
-        t0 = run.moves[2]["t_start_s"]  # the clock starts with the ITimer, at the start of the traverse
+        t0 = run.moves[oracle.TRAVERSE]["t_start_s"]  # the clock starts with the ITimer, at the start of the traverse
         late_s, count = f32(job.guards.late_sample_s), 0
         expected_over = []
         for k, t in enumerate(run.trap_start_s[:len(log)]):
@@ -583,10 +598,10 @@ class StopMidTraverse(Stage):
 
     def check(self, ctx: VerifyRun) -> None:
         job, stage, nominal = ctx.job, self.result(ctx), ctx.nominal
-        if len(nominal.moves) < 3:
+        if len(nominal.moves) <= oracle.TRAVERSE:
             stage.add(Mismatch(stage.name, None, "motion", f"{len(nominal.moves)} motions", "a traverse to stop"))
             return
-        traverse = nominal.moves[2]
+        traverse = nominal.moves[oracle.TRAVERSE]
         stop_s = 0.5 * (traverse["t_start_s"] + traverse["t_end_s"])
         run = ctx.run(job.plant(ctx.seed), stop_at_s=stop_s)
         res = run.result

@@ -172,13 +172,14 @@ def _envelope_signals(run, job=None, log=None, slack=0.0):
     return stage.first.signal if stage.first else None, stage.mismatches
 
 
-def _moves(exit_target=(50.0, 0.0, 0.0), exit_v=0.5, plunge_v=0.5):
+def _moves(exit_target=(50.0, 0.0, 5.0), exit_v=0.5, plunge_v=0.5, descent_v=10.0, joint_to=(0, 0, 50)):
     return [
-        {"start_mm": [0, 0, 0], "target_mm": [0, 0, 5], "v_mm_s": 100.0},
+        {"start_mm": [0, 0, 0], "target_mm": list(joint_to), "v_mm_s": 100.0},
+        {"start_mm": list(joint_to), "target_mm": [0, 0, 5], "v_mm_s": descent_v},
         {"start_mm": [0, 0, 5], "target_mm": [0, 0, -4.5], "v_mm_s": plunge_v},
         {"start_mm": [0, 0, -4.5], "target_mm": [50, 0, -4.5], "v_mm_s": 2.18},
         {"start_mm": [50, 0, -4.5], "target_mm": list(exit_target), "v_mm_s": exit_v},
-        {"start_mm": list(exit_target), "target_mm": [exit_target[0], exit_target[1], 5.0], "v_mm_s": 5.0},
+        {"start_mm": list(exit_target), "target_mm": [exit_target[0], exit_target[1], 50.0], "v_mm_s": 5.0},
     ]
 
 
@@ -191,10 +192,17 @@ def test_envelope_accepts_a_trace_inside_it():
     (_fake_run([4.55, 4.1]), "envelope: depth"),  # shallower than 4.17 mm (named before the step)
     (_fake_run([4.55, 4.65]), "envelope: depth step"),  # 0.1 mm in one sample, 0.05 allowed
     (_fake_run([4.55], [[1, 0, -4.9]]), "envelope: tool below the plate"),
-    (_fake_run([4.55], [], _moves(exit_target=(50.0, 3.0, 0.0))), "envelope: out of the plate"),  # sideways
+    (_fake_run([4.55], [], _moves(exit_target=(50.0, 3.0, 5.0))), "envelope: out of the plate"),  # sideways
     (_fake_run([4.55], [], _moves(exit_target=(50.0, 0.0, -1.0))), "envelope: out of the plate"),  # not out
+    # out of the plate, but only to the surface at the plunge speed: the retract speed would start below the
+    # clearance, where a plate up to plate_tolerance_mm high may still be
+    (_fake_run([4.55], [], _moves(exit_target=(50.0, 0.0, 0.0))), "envelope: out of the plate"),
     (_fake_run([4.55], [], _moves(exit_v=2.0)), "envelope: out of the plate"),  # faster than 0.5 mm/s
     (_fake_run([4.55], [], _moves(plunge_v=5.0)), "envelope: plunge speed"),
+    # the joint move only to the safe height (50 mm), then straight down at no more than 25 mm/s
+    (_fake_run([4.55], [], _moves(joint_to=(0, 0, 5))), "envelope: approach"),
+    (_fake_run([4.55], [], _moves(descent_v=100.0)), "envelope: descent"),
+    (_fake_run([4.55], [], _moves(joint_to=(10, 0, 50))), "envelope: descent"),  # sideways
 ])
 def test_envelope_names_what_leaves_it(run, signal):
     got, n = _envelope_signals(run)
@@ -326,9 +334,10 @@ def test_accepted_weld_job_stays_in_the_envelope_and_a_dead_sensor_stops_it(raw,
         log = parse_log(run.file_text(job.log_file), "log")
         assert log.column("fault")[-1] != 0, opts
         k_dead = round(1.0 / T)
-        t_stop = run.moves[3]["t_start_s"] - run.moves[2]["t_start_s"]  # the traverse ended
+        # the traverse ended: the way out starts (fswgen.verification.oracle's motion indices)
+        t_stop = run.moves[oracle.EXIT]["t_start_s"] - run.moves[oracle.TRAVERSE]["t_start_s"]
         assert t_stop <= (k_dead + 1) * T + frozen * T + T + 1e-6, (opts, t_stop)
-        assert len(run.moves) == 5 and run.moves[4]["target_mm"][2] > job["robot"]["start_mm"][2]
+        assert len(run.moves) == 6 and run.moves[5]["target_mm"][2] > job["robot"]["start_mm"][2]
 
 
 def test_step_test_is_stopped_by_the_corrread_check_on_a_robot_that_adds():

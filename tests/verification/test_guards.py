@@ -37,13 +37,15 @@ def assert_stopped_and_retracted(r, log, code, k_fault):
     d = log.column("d_cmd_mm")
     assert d[-1] == d[-2]  # the depth is held: the fault sample repeats the last command
     assert len(r.offsets_mm) == k_fault  # no correction written at or after the fault
-    trav, out, retract = r.moves[2], r.moves[3], r.moves[4]
+    trav, out, retract = r.moves[3], r.moves[4], r.moves[5]
     assert out["t_start_s"] == pytest.approx(r.trap_start_s[-1])  # the traverse ended at the fault
     for m in (out, retract):
         assert m["target_mm"][:2] == pytest.approx(m["start_mm"][:2])  # straight up
-    # out of the plate (z = 0) at the depth rate, then at the retract speed to the approach height
-    assert out["target_mm"][2] == pytest.approx(0.0, abs=1e-4) and out["v_mm_s"] <= 0.5
-    assert retract["target_mm"][2] == pytest.approx(5.0, abs=1e-4)
+    # out of the plate and up to the approach height (z = 5, the clearance) at the plunge speed, within the
+    # depth rate; only then at the retract speed to the safe height (robot.safe_height_mm unset: 50 mm)
+    assert out["target_mm"][2] == pytest.approx(5.0, abs=1e-4) and out["v_mm_s"] <= 0.5
+    assert retract["start_mm"][2] == pytest.approx(5.0, abs=1e-4)
+    assert retract["target_mm"][2] == pytest.approx(50.0, abs=1e-4)
     assert retract["v_mm_s"] == pytest.approx(JOB["robot"]["retract_speed_mm_s"])
     assert retract["target_mm"][0] < JOB["robot"]["end_mm"][0] - 100  # well before the end of the weld
     # the tool left the path inside the traverse segment the fault cleared (92 segments of 200 mm)
@@ -82,7 +84,7 @@ def test_force_above_maximum_retracts():
 def test_no_guard_trips_on_the_nominal_plant():
     r, log = run(JOB.plant())
     assert set(log.column("fault")) == {0.0}
-    assert len(log) == 917 and r.moves[4]["target_mm"][0] == pytest.approx(200.0)
+    assert len(log) == 917 and r.moves[5]["target_mm"][0] == pytest.approx(200.0)
 
 
 def test_u_not_positive_goes_to_the_shallow_limit_not_deeper():
@@ -126,7 +128,7 @@ def test_log_optional_welds_without_a_log():
     r, log = run(job.plant(), program=program, job=job, devices=("USB:",))
     assert log is None and r.result.files == {}
     assert r.result.tp_lines == ["FSW: cannot open the log file fig7_constant.csv"]
-    assert len(r.offsets_mm) == 917 and len(r.moves) == 5  # the weld ran
+    assert len(r.offsets_mm) == 917 and len(r.moves) == 6  # the weld ran
 
 
 class NaNSensor:
@@ -195,7 +197,7 @@ def test_corrwrite_that_adds_trips_fault_4_and_keeps_the_depth():
     # the tool ends every sample at the commanded depth (within float32 rounding)
     assert [round(x, 5) for x in r.depth_at_sample_end_mm[:len(d)]] == [round(x, 5) for x in d]
     assert all(4.17 - 1e-6 <= x <= 4.8 + 1e-6 for x in r.depth_at_sample_end_mm)
-    assert len(r.moves) == 5 and r.moves[4]["target_mm"][2] == pytest.approx(5.0, abs=1e-3)
+    assert len(r.moves) == 6 and r.moves[5]["target_mm"][2] == pytest.approx(50.0, abs=1e-3)
 
 
 def test_corrwrite_that_replaces_trips_fault_4_for_an_incremental_job():
@@ -209,3 +211,60 @@ def test_corrwrite_that_replaces_trips_fault_4_for_an_incremental_job():
     assert log.column("fault")[-1] == 4 and len(log) <= 3
     d = log.column("d_cmd_mm")
     assert [round(x, 5) for x in r.depth_at_sample_end_mm[:len(d)]] == [round(x, 5) for x in d]
+
+
+# --------------------------------------------------------------------------- a run-time error inside the TRAP
+def _without_trap_handler(text: str) -> str:
+    """The module as it was before the sampling TRAP had an ERROR handler."""
+    start = text.index("  ERROR\n    ! A run-time error in the sample")
+    return text[:start] + text[text.index("  ENDTRAP", start):]
+
+
+def test_run_time_error_in_the_trap_ends_the_weld_through_the_fault_path():
+    # a reading beyond the float32 range: the scaling statement raises ERR_NUMOVERFLOW inside TrSample
+    from fswgen.reference.cell import FaultySensor
+
+    r, log = run(FaultySensor(JOB.plant(3), 30, 1e39))
+    assert r.result.stop_reason == "end"  # handled: not the system error handler
+    assert_stopped_and_retracted(r, log, 6, 30)
+    y = log.column("F_raw_kN")
+    assert y[-1] == y[-2]  # the statement did not complete: the last reading is logged
+    assert r.result.tp_lines == ["FSW: run-time error in the sampling trap at sample 30",
+                                 "FSW: weld stopped by a guard, tool retracted"]
+
+
+def test_without_the_trap_handler_the_error_stops_the_run_in_the_plate():
+    # what the handler is for: without it the run stops at the error with the tool still in the plate
+    from fswgen.reference.cell import FaultySensor
+    from fswgen.reference.rapid import RapidRuntimeError
+
+    text = (JOBS_DIR.parent.parent / "rapid_out" / "fig7_constant.mod").read_text()
+    program = load_program(_without_trap_handler(text), "fig7_nohandler.mod")
+    with pytest.raises(RapidRuntimeError, match="ERR_NUMOVERFLOW.*in trap TrSample"):
+        run(FaultySensor(JOB.plant(3), 30, 1e39), program=program)
+
+
+def test_the_reference_model_stops_at_the_reading_the_trap_raises_on():
+    from fswgen.reference.cell import FaultySensor
+
+    ref = JOB.module_kind.reference_model(JOB, 917, plant=FaultySensor(JOB.plant(3), 30, 1e39))
+    assert ref.fault == (6, 30)
+    r, log = run(FaultySensor(JOB.plant(3), 30, 1e39))
+    assert [float(x) for x in log.text_rows[-1]] == pytest.approx([float(x) for x in ref.rows[-1]], abs=0)
+
+
+@pytest.mark.parametrize("name", ["fig7_constant", "steptest_run1", "corrtest"])
+def test_verify_has_a_run_time_error_case_and_fails_a_module_without_the_handler(name, tmp_path):
+    from fswgen.reference.module_contract import FAULT_SAMPLE_ERROR
+    from fswgen.verification.stages import stages_for
+    from fswgen.verification.verify import verify_modules
+
+    job = load_job(name)
+    guards = [s for s in stages_for(job) if getattr(s, "name", "") == "guard"]
+    cases = [c for c in guards[0].cases(job) if c.fault == FAULT_SAMPLE_ERROR]
+    assert len(cases) == 1
+    text = (JOBS_DIR.parent.parent / "rapid_out" / f"{name}.mod").read_text(encoding="latin-1")
+    (tmp_path / f"{name}.mod").write_text(_without_trap_handler(text), encoding="latin-1")
+    # (hand-edited: verify runs the behaviour of a file that is not the job's module only when asked to)
+    reports, stopped = verify_modules([tmp_path / f"{name}.mod"], job.path, edited=True)
+    assert reports == [] and "ERR_NUMOVERFLOW" in str(stopped[0][1])  # verify fails it

@@ -127,7 +127,7 @@ def test_a_run_that_hits_the_time_cap_before_its_first_sample_is_a_fail_line(tmp
     short = stages.StageList("weld", (stages.GENERATED_TEXT, stages.CLOSED_LOOP, stages.LateSamples(),
                                       stages.STOP_MID_TRAVERSE))
     monkeypatch.setattr(stages, "stages_for", lambda job: short)  # the stages that read a log, not all 21 runs
-    mod = edited(tmp_path, "    ! Approach above the start point", "    WaitTime 4000;")
+    mod = edited(tmp_path, "    ! Approach: a joint move only to the safe height", "    WaitTime 4000;")
     capsys.readouterr()
     assert main(["verify", "--edited", str(mod), "--job", str(FIG7_JOB)]) == 1
     out = capsys.readouterr().out
