@@ -394,7 +394,8 @@ def test_site_scan_finds_what_the_module_holds(fig7):
                  "DD_MAX", "D0", "F_SCALE", "F_OFFSET", "ND", "ND1", "ND2", "PREVIEW", "REF_LEVEL", "CORR_SIGN"):
         assert f"CONST {name}" in consts, name
     assert sum(1 for s in lits if s.key[1] == "CONST P_START") == 17
-    assert sum(1 for s in lits if s.part == "v_tcp") == 4
+    # one speeddata per speed of the weld cycle: travel, approach descent, plunge, weld, retract
+    assert sum(1 for s in lits if s.part == "v_tcp") == 5
     numtostr = [s for s in lits if "NumToStr(" in lines[s.line] and s.key[0] == "LogSample"]
     assert len(numtostr) == len(LOG_COLUMNS["weld"])  # the decimals of every logged column
     assert not any("!" in lines[s.line][:s.col] for s in all_sites)  # nothing inside comments
