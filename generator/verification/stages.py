@@ -10,7 +10,6 @@ place that picks the list for a job, and the list also answers the few questions
 from __future__ import annotations
 
 import datetime as _dt
-import inspect
 import math
 from dataclasses import dataclass, fields, replace
 from functools import cached_property
@@ -21,7 +20,7 @@ from fswgen.job import Job
 from fswgen.reference import module_contract as contract
 from fswgen.reference.cell import FaultySensor, RecordedForce, run_cell, wall_budget_s
 from fswgen.reference.f32 import f32
-from fswgen.reference.rapid.controller import VirtualController
+from fswgen.reference.rapid.controller import START_DATETIME
 from fswgen.reference.module_contract import (
     CORR_TOL_MM, FAULT_CONTACT, FAULT_FORCE_MAX, FAULT_NONE, FAULT_SAMPLE_ERROR, FAULT_SENSOR_FROZEN,
     FAULT_SENSOR_RANGE, Y_LOGGABLE_KN,
@@ -222,8 +221,6 @@ class ClosedLoop(Stage):
 
 #: a second simulated calendar and clock for the dates stage: another year, month, day, hour and second
 OTHER_START_DATETIME = _dt.datetime(2037, 11, 23, 17, 45, 31)
-#: the interpreter's own start (the nominal run's), as its controller declares it
-DEFAULT_START_DATETIME = inspect.signature(VirtualController).parameters["start_datetime"].default
 
 
 class Dates(Stage):
@@ -236,7 +233,7 @@ class Dates(Stage):
         first = ctx.nominal
         other = ctx.other_date = ctx.run(ctx.job.plant(ctx.seed), start_datetime=OTHER_START_DATETIME)
         when = f"started {OTHER_START_DATETIME:%Y-%m-%d %H:%M:%S}"
-        base = f"started {DEFAULT_START_DATETIME:%Y-%m-%d %H:%M:%S}"
+        base = f"started {START_DATETIME:%Y-%m-%d %H:%M:%S}"
         names = sorted(set(first.result.files) | set(other.result.files))
         for name in names:
             a, b = other.file_text(name), first.file_text(name)

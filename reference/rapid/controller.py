@@ -45,6 +45,8 @@ from .rtypes import PREDEFINED, copy_value
 # Bounds of one run (settings of VirtualController; see DESIGN.md "Bounds").
 MAX_WRITE_BYTES = 64 * 1024 * 1024   # bytes written to files in one run, all files together
 MAX_FILES = 100                      # files one run creates (disk or memory)
+#: the simulated controller's date and time when a run starts (CDate, CTime, GetTime), unless given
+START_DATETIME = _dt.datetime(2000, 1, 1)
 MAX_WALL_S = 10.0                    # wall-clock seconds one run may take (socket waits included)
 MAX_LIVE_LOCALS = 1_000_000          # local values of the routines active at once (large locals only)
 MAX_RECORDS = 200_000                # pendant lines, events, settings, socket attempts one run keeps
@@ -121,7 +123,7 @@ class VirtualController(LibraryMixin):
                  moveabsj_time_s: float = 1.0, start_tcp=(0.0, 0.0, 0.0),
                  clock_resolution_s: float = 0.001, open_default_mode: str = "write",
                  max_statements_without_wait: int = 20_000_000,
-                 start_datetime: _dt.datetime = _dt.datetime(2000, 1, 1),
+                 start_datetime: _dt.datetime = START_DATETIME,
                  trap_time_advances_clock: bool = False, max_write_bytes: int = MAX_WRITE_BYTES,
                  itimer_min_cyclic_s: float = ITIMER_MIN_CYCLIC_S,
                  itimer_min_single_s: float = ITIMER_MIN_SINGLE_S,
